@@ -1,0 +1,9 @@
+//! # diffipc
+//!
+//! Incremental Potential Contact (IPC) whose derivatives are checked by automatic
+//! differentiation. Every distance, barrier and energy is written once, generic over the
+//! scalar ([`scalar::Scalar`]); plain `f64` evaluates it, num-dual differentiates it, and a
+//! handwritten f64 kernel gives the fast path. [`verify`] holds the two together.
+#![warn(missing_docs)]
+
+pub mod scalar;

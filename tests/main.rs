@@ -1,0 +1,2 @@
+//! Integration tests of the public Rust API: one binary, one module per concern.
+mod scalar;
