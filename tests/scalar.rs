@@ -25,3 +25,11 @@ fn autodiff_of_a_user_energy_matches_its_closed_form() {
     assert!((h[(0, 0)] - (2.0 - 400.0 * x1 + 1200.0 * x0 * x0)).abs() < 1e-10);
     assert!((h[(0, 1)] + 400.0 * x0).abs() < 1e-12 && (h[(1, 1)] - 200.0).abs() < 1e-12);
 }
+
+#[test]
+fn verify_finds_autodiff_of_a_user_energy_equal_to_finite_differences() {
+    let x = SVector::<f64, 2>::new(0.3, -0.7);
+    let check = diffipc::verify::check_autodiff_at(&Rosenbrock, &x, &Default::default());
+    assert!(check.gradient_autodiff_vs_finite_difference < 1e-6, "{check:?}");
+    assert!(check.hessian_autodiff_vs_finite_difference < 1e-6, "{check:?}");
+}
