@@ -1,0 +1,48 @@
+# The README's commands. `make demo` and `make test` work from a fresh clone: they create
+# the virtual environment, install what the project needs and build the extension.
+SHELL := /bin/bash
+PYTHON ?= python3
+VENV := $(CURDIR)/.venv
+PY := $(VENV)/bin/python
+STAMP := $(VENV)/.installed-v1
+PY_DEPS := maturin numpy scipy pytest hypothesis meshio ipctk==1.6.1
+# Proptest cases per property; raise it for a deeper run: make test PROPTEST_CASES=2000
+PROPTEST_CASES ?= 64
+export PROPTEST_CASES
+
+.PHONY: demo test bench develop develop-release rust-test py-test clean
+
+$(STAMP):
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet $(PY_DEPS)
+	touch $@
+
+# The extension in the dev profile (dependencies are optimised, see Cargo.toml): the test build.
+develop: $(STAMP)
+	VIRTUAL_ENV=$(VENV) PATH=$(VENV)/bin:$$PATH maturin develop --quiet -m python/Cargo.toml
+
+# The extension optimised (lto = "fat"): what the demo and the benchmarks run.
+develop-release: $(STAMP)
+	VIRTUAL_ENV=$(VENV) PATH=$(VENV)/bin:$$PATH maturin develop --quiet --release -m python/Cargo.toml
+
+rust-test:
+	cargo test --workspace
+
+py-test: develop
+	$(PY) -m pytest python/tests -q
+
+test: rust-test py-test
+
+demo: develop-release
+	cargo run --release --example tutorial
+	cargo run --release --example verify_derivatives
+	$(PY) python/examples/distances_and_barriers.py
+
+bench: develop-release
+	cargo bench --bench kernels
+	$(PY) python/benchmarks/run.py
+
+clean:
+	cargo clean
+	rm -rf $(VENV)

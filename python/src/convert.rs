@@ -1,0 +1,77 @@
+//! Conversions between numpy and the core's types, and the mapping of core errors to Python.
+
+use numpy::{AllowTypeChange, PyArrayLikeDyn, PyUntypedArrayMethods};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+/// A core error as a Python `ValueError` carrying its message.
+pub fn to_py_err(error: diffipc::Error) -> PyErr {
+    PyValueError::new_err(error.to_string())
+}
+
+/// Extension to turn core results into Python results with `?`.
+pub trait IntoPy<T> {
+    /// Maps the error with [`to_py_err`].
+    fn py(self) -> PyResult<T>;
+}
+
+impl<T> IntoPy<T> for diffipc::Result<T> {
+    fn py(self) -> PyResult<T> {
+        self.map_err(to_py_err)
+    }
+}
+
+/// Reads a point (any array-like of 2 or 3 numbers, float32 or float64, shape (d,) or (d, 1))
+/// as finite f64 coordinates, naming `name` in every error.
+pub fn point(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    let array: PyArrayLikeDyn<'_, f64, AllowTypeChange> = obj.extract().map_err(|_| {
+        PyValueError::new_err(format!("{name}: expected an array of 2 or 3 numbers, got {}", describe(obj)))
+    })?;
+    let shape = array.shape().to_vec();
+    let is_vector = match shape.as_slice() {
+        [n] => *n == 2 || *n == 3,
+        [n, 1] | [1, n] => *n == 2 || *n == 3,
+        _ => false,
+    };
+    if !is_vector {
+        return Err(PyValueError::new_err(format!("{name}: expected 2 or 3 coordinates, got shape {shape:?}")));
+    }
+    let values: Vec<f64> = array.as_array().iter().copied().collect();
+    diffipc::error::check_finite(name, &values).py()?;
+    Ok(values)
+}
+
+/// Reads several points of one common dimension; `names` name them in errors.
+pub fn points<const K: usize>(names: [&str; K], objs: [&Bound<'_, PyAny>; K]) -> PyResult<(usize, [Vec<f64>; K])> {
+    let mut out: [Vec<f64>; K] = std::array::from_fn(|_| Vec::new());
+    for k in 0..K {
+        out[k] = point(names[k], objs[k])?;
+    }
+    let dim = out[0].len();
+    if let Some(k) = (1..K).find(|&k| out[k].len() != dim) {
+        return Err(PyValueError::new_err(format!(
+            "{}: has {} coordinates but {} has {dim}; all points must have the same dimension",
+            names[k],
+            out[k].len(),
+            names[0]
+        )));
+    }
+    Ok((dim, out))
+}
+
+/// Requires every point to be 3D (for primitives that exist only in 3D).
+pub fn require_3d(dim: usize, what: &str) -> PyResult<()> {
+    if dim == 3 {
+        Ok(())
+    } else {
+        Err(PyValueError::new_err(format!("{what} is defined in 3D only, got {dim}D points")))
+    }
+}
+
+/// A short description of a Python object for error messages.
+pub fn describe(obj: &Bound<'_, PyAny>) -> String {
+    match obj.get_type().name() {
+        Ok(name) => format!("an object of type {name}"),
+        Err(_) => "an object of unknown type".to_owned(),
+    }
+}

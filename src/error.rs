@@ -1,0 +1,54 @@
+//! The error type of every fallible call: each variant names the argument and what is wrong.
+
+/// What went wrong, in terms a user can act on.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Error {
+    /// An argument has the wrong length or shape.
+    #[error("{name}: expected {expected}, got {got}")]
+    Shape {
+        /// The argument's name.
+        name: String,
+        /// The shape expected, in words (e.g. "3 coordinates").
+        expected: String,
+        /// The shape received.
+        got: String,
+    },
+    /// An argument holds NaN or an infinity.
+    #[error("{name}: entry {index} is {value}, every coordinate must be finite")]
+    NotFinite {
+        /// The argument's name.
+        name: String,
+        /// Flat index of the first offending entry.
+        index: usize,
+        /// The offending value.
+        value: f64,
+    },
+    /// An argument is out of its valid range (e.g. dhat <= 0).
+    #[error("{name}: {reason}")]
+    OutOfRange {
+        /// The argument's name.
+        name: String,
+        /// Why the value is not accepted.
+        reason: String,
+    },
+}
+
+/// Shorthand for results of diffipc.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// Fails with [`Error::NotFinite`] naming `name` at the first NaN or infinite entry.
+pub fn check_finite(name: &str, values: &[f64]) -> Result<()> {
+    match values.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(index) => Err(Error::NotFinite { name: name.to_owned(), index, value: values[index] }),
+    }
+}
+
+/// Fails with [`Error::OutOfRange`] unless `value` is finite and strictly positive.
+pub fn check_positive(name: &str, value: f64) -> Result<()> {
+    if value > 0.0 && value.is_finite() {
+        Ok(())
+    } else {
+        Err(Error::OutOfRange { name: name.to_owned(), reason: format!("must be positive and finite, got {value}") })
+    }
+}
