@@ -1,0 +1,37 @@
+//! Squared distances between points and the primitives of a collision mesh (points, lines,
+//! edges, planes, triangles), with their distance types, in 2D and 3D.
+//!
+//! Every distance is **squared**. Each kernel comes as a value generic over the scalar
+//! (`f64` or num-dual), a closed-form f64 gradient and Hessian with respect to the
+//! row-flattened stencil `(x0, y0, z0, x1, ...)`, and a struct implementing
+//! [`Energy`](crate::scalar::Energy) and [`Handwritten`](crate::scalar::Handwritten) so that
+//! autodiff and [`crate::verify`] apply to it. Degenerate primitives (a zero-length edge, a
+//! zero-area triangle) fall back to the lower-dimensional distance rather than giving NaN.
+
+pub(crate) mod stencil;
+
+mod point_edge_distance;
+mod point_edge_distance_type;
+mod point_line_distance;
+mod point_plane_distance;
+mod point_point_distance;
+
+pub use point_edge_distance::{
+    PointEdgeDistance, point_edge_distance, point_edge_distance_gradient,
+    point_edge_distance_hessian,
+};
+pub use point_edge_distance_type::{PointEdgeDistanceType, point_edge_distance_type};
+pub use point_line_distance::{
+    PointLineDistance, point_line_distance, point_line_distance_gradient,
+    point_line_distance_hessian,
+};
+pub use point_plane_distance::{
+    PointPlaneDistance, PointPlaneDistanceFromNormal, point_plane_distance,
+    point_plane_distance_from_normal, point_plane_distance_from_normal_gradient,
+    point_plane_distance_from_normal_hessian, point_plane_distance_gradient,
+    point_plane_distance_hessian,
+};
+pub use point_point_distance::{
+    PointPointDistance, point_point_distance, point_point_distance_gradient,
+    point_point_distance_hessian,
+};

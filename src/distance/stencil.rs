@@ -1,0 +1,129 @@
+//! Per-stencil plumbing shared by the distance kernels: reading vertices out of a
+//! row-flattened stencil and adding per-vertex derivative blocks into a flattened gradient
+//! or Hessian.
+//!
+//! A kernel writes its derivatives as blocks over the vertices it touches; the caller says
+//! which stencil vertices those are, so one kernel serves every stencil it appears in
+//! (point-edge inside point-triangle, for instance).
+
+use nalgebra::{SMatrix, SVector};
+
+use crate::scalar::Scalar;
+
+/// Vertex `i` of a row-flattened stencil `x = (x0, y0, z0, x1, ...)`.
+#[inline(always)]
+pub(crate) fn vertex<D: Scalar, const DIM: usize, const N: usize>(
+    x: &SVector<D, N>,
+    i: usize,
+) -> SVector<D, DIM> {
+    x.fixed_rows::<DIM>(i * DIM).into_owned()
+}
+
+/// `out[vertices[k]] += blocks[k]`.
+#[inline(always)]
+pub(crate) fn add_gradient_blocks<const DIM: usize, const K: usize, const N: usize>(
+    out: &mut SVector<f64, N>,
+    blocks: &[SVector<f64, DIM>; K],
+    vertices: &[usize; K],
+) {
+    for (block, &v) in blocks.iter().zip(vertices) {
+        for c in 0..DIM {
+            out[v * DIM + c] += block[c];
+        }
+    }
+}
+
+/// `out[vertices[k], vertices[l]] += blocks[k][l]`.
+#[inline(always)]
+pub(crate) fn add_hessian_blocks<const DIM: usize, const K: usize, const N: usize>(
+    out: &mut SMatrix<f64, N, N>,
+    blocks: &[[SMatrix<f64, DIM, DIM>; K]; K],
+    vertices: &[usize; K],
+) {
+    for (row, &vk) in blocks.iter().zip(vertices) {
+        for (block, &vl) in row.iter().zip(vertices) {
+            for j in 0..DIM {
+                for i in 0..DIM {
+                    out[(vk * DIM + i, vl * DIM + j)] += block[(i, j)];
+                }
+            }
+        }
+    }
+}
+
+/// Adds a gradient given in difference coordinates `y_k = x[vertices[k]] - x[origin]`.
+///
+/// By the chain rule the block of `vertices[k]` gets `g_k` and the origin gets `-Σ_k g_k`.
+#[inline(always)]
+pub(crate) fn add_relative_gradient_blocks<const DIM: usize, const K: usize, const N: usize>(
+    out: &mut SVector<f64, N>,
+    blocks: &[SVector<f64, DIM>; K],
+    origin: usize,
+    vertices: &[usize; K],
+) {
+    for (block, &v) in blocks.iter().zip(vertices) {
+        for c in 0..DIM {
+            out[v * DIM + c] += block[c];
+            out[origin * DIM + c] -= block[c];
+        }
+    }
+}
+
+/// Adds a Hessian given in difference coordinates `y_k = x[vertices[k]] - x[origin]`.
+///
+/// With `y = L x`, the Hessian over `x` is `Lᵀ H L`: each block `H_kl` lands at
+/// `(v_k, v_l)`, with minus signs on the origin's row and column and a plus at `(o, o)`.
+#[inline(always)]
+pub(crate) fn add_relative_hessian_blocks<const DIM: usize, const K: usize, const N: usize>(
+    out: &mut SMatrix<f64, N, N>,
+    blocks: &[[SMatrix<f64, DIM, DIM>; K]; K],
+    origin: usize,
+    vertices: &[usize; K],
+) {
+    let o = origin * DIM;
+    for (row, &vk) in blocks.iter().zip(vertices) {
+        for (block, &vl) in row.iter().zip(vertices) {
+            let (k, l) = (vk * DIM, vl * DIM);
+            for j in 0..DIM {
+                for i in 0..DIM {
+                    let h = block[(i, j)];
+                    out[(k + i, l + j)] += h;
+                    out[(o + i, l + j)] -= h;
+                    out[(k + i, o + j)] -= h;
+                    out[(o + i, o + j)] += h;
+                }
+            }
+        }
+    }
+}
+
+/// Implements [`Energy`](crate::scalar::Energy) and [`Handwritten`](crate::scalar::Handwritten)
+/// for a distance struct by splitting the row-flattened stencil into its vertices and calling
+/// the kernel's value, gradient and Hessian functions, passing the listed fields after them.
+macro_rules! impl_stencil_energy {
+    (
+        $ty:ty, dim = $dim:literal, n = $n:literal, vertices = [$($i:literal),+],
+        $value:ident, $gradient:ident, $hessian:ident $(, self.$field:ident)*
+    ) => {
+        impl $crate::scalar::Energy<$n> for $ty {
+            fn value<D: $crate::scalar::Scalar>(&self, x: &nalgebra::SVector<D, $n>) -> D {
+                $value($(&$crate::distance::stencil::vertex::<D, $dim, $n>(x, $i)),+ $(, self.$field)*)
+            }
+        }
+
+        impl $crate::scalar::Handwritten<$n> for $ty {
+            fn gradient(&self, x: &nalgebra::SVector<f64, $n>) -> nalgebra::SVector<f64, $n> {
+                $gradient($(&$crate::distance::stencil::vertex::<f64, $dim, $n>(x, $i)),+ $(, self.$field)*)
+            }
+
+            fn hessian(
+                &self,
+                x: &nalgebra::SVector<f64, $n>,
+            ) -> nalgebra::SMatrix<f64, $n, $n> {
+                $hessian($(&$crate::distance::stencil::vertex::<f64, $dim, $n>(x, $i)),+ $(, self.$field)*)
+            }
+        }
+    };
+}
+
+pub(crate) use impl_stencil_energy;
