@@ -119,6 +119,17 @@ const EDGE_TYPES: [PointEdgeDistanceType; 4] = [
     PointEdgeDistanceType::AUTO,
 ];
 
+const TRIANGLE_TYPES: [PointTriangleDistanceType; 8] = [
+    PointTriangleDistanceType::P_T0,
+    PointTriangleDistanceType::P_T1,
+    PointTriangleDistanceType::P_T2,
+    PointTriangleDistanceType::P_E0,
+    PointTriangleDistanceType::P_E1,
+    PointTriangleDistanceType::P_E2,
+    PointTriangleDistanceType::P_T,
+    PointTriangleDistanceType::AUTO,
+];
+
 /// Point-edge stencils (`DIM` = 2 or 3): uniform, or the point near an endpoint, near the
 /// edge's interior, or the edge nearly zero-length.
 fn point_edge<const DIM: usize, const N: usize>() -> impl Strategy<Value = (SVector<f64, N>, f64)> {
@@ -224,5 +235,41 @@ proptest! {
     fn point_plane_from_normal_derivatives_match(p in unit3(), origin in unit3(), normal in unit3(), scale in scale()) {
         let energy = PointPlaneDistanceFromNormal { origin: origin * scale, normal };
         assert_derivatives(&energy, &(p * scale), scale, scale)?;
+    }
+
+    #[test]
+    fn point_triangle_derivatives_match_for_every_type(x in point_triangle()) {
+        let feature = triangle_feature(&x.0);
+        for dtype in TRIANGLE_TYPES {
+            if dtype == PointTriangleDistanceType::AUTO {
+                assert_handwritten(&PointTriangleDistance { dtype }, &x.0, x.1)?;
+            } else {
+                assert_derivatives(&PointTriangleDistance { dtype }, &x.0, x.1, feature)?;
+            }
+        }
+    }
+
+    #[test]
+    fn point_triangle_distance_is_the_distance_to_the_closest_point(x in point_triangle()) {
+        let (x, scale) = x;
+        let [p, t0, t1, t2] = [0, 1, 2, 3].map(|i| vertex::<3, 12>(&x, i));
+        let auto = point_triangle_distance(&p, &t0, &t1, &t2, PointTriangleDistanceType::AUTO);
+        // Independently: the plane distance if the projection's barycentric coordinates are
+        // all positive, else the closest of the three point-edge distances.
+        let edges = [(t0, t1), (t1, t2), (t2, t0)]
+            .map(|(a, b)| point_edge_distance(&p, &a, &b, PointEdgeDistanceType::AUTO));
+        let mut expected = edges.into_iter().fold(f64::INFINITY, f64::min);
+        if !is_triangle_degenerate(&t0, &t1, &t2) {
+            let (a, b, w) = (t1 - t0, t2 - t0, p - t0);
+            let gram = nalgebra::Matrix2::new(a.dot(&a), a.dot(&b), a.dot(&b), b.dot(&b));
+            if let Some(inverse) = gram.try_inverse() {
+                let uv = inverse * nalgebra::Vector2::new(a.dot(&w), b.dot(&w));
+                if uv[0] >= 0.0 && uv[1] >= 0.0 && uv[0] + uv[1] <= 1.0 {
+                    expected = point_plane_distance(&p, &t0, &t1, &t2);
+                }
+            }
+        }
+        let tolerance = 1e-10 * (expected + 1e-6 * scale * scale);
+        prop_assert!((auto - expected).abs() <= tolerance, "{auto} vs {expected}");
     }
 }

@@ -15,6 +15,8 @@ mod point_edge_distance_type;
 mod point_line_distance;
 mod point_plane_distance;
 mod point_point_distance;
+mod point_triangle_distance;
+mod point_triangle_distance_type;
 
 pub use point_edge_distance::{
     PointEdgeDistance, point_edge_distance, point_edge_distance_gradient,
@@ -34,4 +36,11 @@ pub use point_plane_distance::{
 pub use point_point_distance::{
     PointPointDistance, point_point_distance, point_point_distance_gradient,
     point_point_distance_hessian,
+};
+pub use point_triangle_distance::{
+    PointTriangleDistance, point_triangle_distance, point_triangle_distance_gradient,
+    point_triangle_distance_hessian,
+};
+pub use point_triangle_distance_type::{
+    PointTriangleDistanceType, is_triangle_degenerate, point_triangle_distance_type,
 };
