@@ -7,6 +7,21 @@
 //! [`Energy`](crate::scalar::Energy) and [`Handwritten`](crate::scalar::Handwritten) so that
 //! autodiff and [`crate::verify`] apply to it. Degenerate primitives (a zero-length edge, a
 //! zero-area triangle) fall back to the lower-dimensional distance rather than giving NaN.
+//!
+//! ```
+//! use diffipc::distance::{PointTriangleDistance, PointTriangleDistanceType};
+//! use diffipc::scalar::{Handwritten, autodiff_hessian};
+//! use nalgebra::SVector;
+//!
+//! // p, t0, t1, t2 row-flattened.
+//! let x = SVector::<f64, 12>::from_column_slice(&[
+//!     0.2, 0.3, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0,
+//! ]);
+//! let energy = PointTriangleDistance { dtype: PointTriangleDistanceType::AUTO };
+//! let (_, gradient, hessian) = autodiff_hessian(&energy, &x);
+//! assert!((energy.gradient(&x) - gradient).amax() < 1e-12);
+//! assert!((energy.hessian(&x) - hessian).amax() < 1e-12);
+//! ```
 
 pub(crate) mod stencil;
 

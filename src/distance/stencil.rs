@@ -71,8 +71,8 @@ pub(crate) fn add_relative_gradient_blocks<const DIM: usize, const K: usize, con
 
 /// Adds a Hessian given in difference coordinates `y_k = x[vertices[k]] - x[origin]`.
 ///
-/// With `y = L x`, the Hessian over `x` is `Lᵀ H L`: each block `H_kl` lands at
-/// `(v_k, v_l)`, with minus signs on the origin's row and column and a plus at `(o, o)`.
+/// With `y = L x`, the Hessian over `x` is `Lᵀ H L`: block `H_kl` lands at `(v_k, v_l)`, the
+/// origin's row gets `-Σ_k H_kl`, its column the transpose, and `(o, o)` gets `Σ_kl H_kl`.
 #[inline(always)]
 pub(crate) fn add_relative_hessian_blocks<const DIM: usize, const K: usize, const N: usize>(
     out: &mut SMatrix<f64, N, N>,
@@ -80,21 +80,30 @@ pub(crate) fn add_relative_hessian_blocks<const DIM: usize, const K: usize, cons
     origin: usize,
     vertices: &[usize; K],
 ) {
-    let o = origin * DIM;
-    for (row, &vk) in blocks.iter().zip(vertices) {
-        for (block, &vl) in row.iter().zip(vertices) {
-            let (k, l) = (vk * DIM, vl * DIM);
-            for j in 0..DIM {
-                for i in 0..DIM {
-                    let h = block[(i, j)];
-                    out[(k + i, l + j)] += h;
-                    out[(o + i, l + j)] -= h;
-                    out[(k + i, o + j)] -= h;
-                    out[(o + i, o + j)] += h;
-                }
-            }
+    let mut column_sums = [SMatrix::<f64, DIM, DIM>::zeros(); K];
+    for row in blocks {
+        for (sum, block) in column_sums.iter_mut().zip(row) {
+            *sum += block;
         }
     }
+    let total: SMatrix<f64, DIM, DIM> = column_sums.iter().sum();
+    let mut add = |r: usize, c: usize, block: &SMatrix<f64, DIM, DIM>, sign: f64| {
+        for j in 0..DIM {
+            for i in 0..DIM {
+                out[(r * DIM + i, c * DIM + j)] += sign * block[(i, j)];
+            }
+        }
+    };
+    for (row, &vk) in blocks.iter().zip(vertices) {
+        for (block, &vl) in row.iter().zip(vertices) {
+            add(vk, vl, block, 1.0);
+        }
+    }
+    for (sum, &v) in column_sums.iter().zip(vertices) {
+        add(origin, v, sum, -1.0);
+        add(v, origin, &sum.transpose(), -1.0);
+    }
+    add(origin, origin, &total, 1.0);
 }
 
 /// Implements [`Energy`](crate::scalar::Energy) and [`Handwritten`](crate::scalar::Handwritten)
