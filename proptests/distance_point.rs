@@ -133,8 +133,7 @@ const TRIANGLE_TYPES: [PointTriangleDistanceType; 8] = [
 /// Point-edge stencils (`DIM` = 2 or 3): uniform, or the point near an endpoint, near the
 /// edge's interior, or the edge nearly zero-length.
 fn point_edge<const DIM: usize, const N: usize>() -> impl Strategy<Value = (SVector<f64, N>, f64)> {
-    let v =
-        || prop::collection::vec(-1.0..1.0f64, DIM).prop_map(|c| SVector::<f64, DIM>::from_vec(c));
+    let v = || prop::collection::vec(-1.0..1.0f64, DIM).prop_map(SVector::<f64, DIM>::from_vec);
     (
         (v(), v(), v(), v()),
         tiny(),
