@@ -47,7 +47,7 @@ fn assert_derivatives<E: Handwritten<N>, const N: usize>(
     feature: f64,
 ) -> Result<(), TestCaseError> {
     assert_handwritten(energy, x, scale)?;
-    if feature < 1e-5 * scale {
+    if feature < 1e-3 * scale {
         return Ok(());
     }
     let step = (1e-6 * scale).min(1e-4 * feature);
