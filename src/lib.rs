@@ -6,6 +6,7 @@
 //! handwritten f64 kernel gives the fast path. [`verify`] holds the two together.
 #![warn(missing_docs)]
 
+pub mod distance;
 pub mod error;
 pub mod scalar;
 pub mod verify;
