@@ -59,14 +59,6 @@ pub fn points<const K: usize>(names: [&str; K], objs: [&Bound<'_, PyAny>; K]) ->
     Ok((dim, out))
 }
 
-/// Requires every point to be 3D (for primitives that exist only in 3D).
-pub fn require_3d(dim: usize, what: &str) -> PyResult<()> {
-    if dim == 3 {
-        Ok(())
-    } else {
-        Err(PyValueError::new_err(format!("{what} is defined in 3D only, got {dim}D points")))
-    }
-}
 
 /// A short description of a Python object for error messages.
 pub fn describe(obj: &Bound<'_, PyAny>) -> String {

@@ -15,10 +15,15 @@ N = 2000  # random inputs per function
 
 
 def close(a, b, scale, rtol=1e-10):
+    """|a - b|_inf <= rtol * max(|b|_inf, 1e-6 scale).
+
+    The floor is what any two formulas can agree on: near contact (a point 1e-6 from the
+    plane at unit scale) the squared distance keeps only about eps |x| / |r| of its digits.
+    """
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     assert a.shape == b.shape, (a.shape, b.shape)
     err = np.max(np.abs(a - b), initial=0.0)
-    ref = max(np.max(np.abs(b), initial=0.0), 1e-12 * scale)
+    ref = max(np.max(np.abs(b), initial=0.0), 1e-6 * scale)
     return err <= rtol * ref
 
 
