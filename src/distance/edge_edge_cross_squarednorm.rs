@@ -1,8 +1,8 @@
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
-use crate::scalar::{Energy, Handwritten, Scalar};
+use crate::scalar::Scalar;
 
-use super::stencil::{edge_edge_split, matrix_cross, vertices};
+use super::stencil::{edge_edge_split, impl_stencil_energy, matrix_cross};
 
 /// $|u \times v|^2$ with $u = e_{a1} - e_{a0}$, $v = e_{b1} - e_{b0}$: the squared norm of the
 /// cross product of the two edge vectors (zero when the edges are parallel).
@@ -62,21 +62,12 @@ pub fn edge_edge_cross_squarednorm_hessian(
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct EdgeEdgeCrossSquaredNorm;
 
-impl Energy<12> for EdgeEdgeCrossSquaredNorm {
-    fn value<D: Scalar>(&self, x: &SVector<D, 12>) -> D {
-        let [ea0, ea1, eb0, eb1] = vertices(x);
-        edge_edge_cross_squarednorm(&ea0, &ea1, &eb0, &eb1)
-    }
-}
-
-impl Handwritten<12> for EdgeEdgeCrossSquaredNorm {
-    fn gradient(&self, x: &SVector<f64, 12>) -> SVector<f64, 12> {
-        let [ea0, ea1, eb0, eb1] = vertices(x);
-        edge_edge_cross_squarednorm_gradient(&ea0, &ea1, &eb0, &eb1)
-    }
-
-    fn hessian(&self, x: &SVector<f64, 12>) -> SMatrix<f64, 12, 12> {
-        let [ea0, ea1, eb0, eb1] = vertices(x);
-        edge_edge_cross_squarednorm_hessian(&ea0, &ea1, &eb0, &eb1)
-    }
-}
+impl_stencil_energy!(
+    EdgeEdgeCrossSquaredNorm,
+    dim = 3,
+    n = 12,
+    vertices = [0, 1, 2, 3],
+    edge_edge_cross_squarednorm,
+    edge_edge_cross_squarednorm_gradient,
+    edge_edge_cross_squarednorm_hessian
+);

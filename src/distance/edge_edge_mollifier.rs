@@ -1,13 +1,13 @@
 use nalgebra::{SMatrix, SVector, Vector3};
 
-use crate::scalar::{Energy, Handwritten, Scalar};
+use crate::scalar::Scalar;
 
 use super::edge_edge_cross_squarednorm::{
     edge_edge_cross_squarednorm, edge_edge_cross_squarednorm_gradient,
     edge_edge_cross_squarednorm_hessian,
 };
 use super::mollifier::{mollifier, mollifier_derivative, mollifier_second_derivative};
-use super::stencil::vertices;
+use super::stencil::impl_stencil_energy;
 
 /// The mollifier threshold $\epsilon_x = 10^{-3} |e_{a1} - e_{a0}|^2 |e_{b1} - e_{b0}|^2$ of
 /// an edge pair, from its rest positions.
@@ -72,21 +72,12 @@ pub struct EdgeEdgeMollifier {
     pub eps_x: f64,
 }
 
-impl Energy<12> for EdgeEdgeMollifier {
-    fn value<D: Scalar>(&self, x: &SVector<D, 12>) -> D {
-        let [ea0, ea1, eb0, eb1] = vertices(x);
-        edge_edge_mollifier(&ea0, &ea1, &eb0, &eb1, self.eps_x)
-    }
-}
-
-impl Handwritten<12> for EdgeEdgeMollifier {
-    fn gradient(&self, x: &SVector<f64, 12>) -> SVector<f64, 12> {
-        let [ea0, ea1, eb0, eb1] = vertices(x);
-        edge_edge_mollifier_gradient(&ea0, &ea1, &eb0, &eb1, self.eps_x)
-    }
-
-    fn hessian(&self, x: &SVector<f64, 12>) -> SMatrix<f64, 12, 12> {
-        let [ea0, ea1, eb0, eb1] = vertices(x);
-        edge_edge_mollifier_hessian(&ea0, &ea1, &eb0, &eb1, self.eps_x)
-    }
-}
+impl_stencil_energy!(
+    EdgeEdgeMollifier,
+    dim = 3,
+    n = 12,
+    vertices = [0, 1, 2, 3],
+    edge_edge_mollifier,
+    edge_edge_mollifier_gradient,
+    edge_edge_mollifier_hessian, self.eps_x
+);
