@@ -11,8 +11,10 @@
 pub(crate) mod stencil;
 
 mod edge_edge_cross_squarednorm;
+mod edge_edge_distance;
 mod edge_edge_distance_type;
 mod edge_edge_mollifier;
+mod line_line_distance;
 mod mollifier;
 mod point_edge_distance;
 mod point_edge_distance_type;
@@ -43,6 +45,9 @@ pub use edge_edge_cross_squarednorm::{
     EdgeEdgeCrossSquaredNorm, edge_edge_cross_squarednorm, edge_edge_cross_squarednorm_gradient,
     edge_edge_cross_squarednorm_hessian,
 };
+pub use edge_edge_distance::{
+    EdgeEdgeDistance, edge_edge_distance, edge_edge_distance_gradient, edge_edge_distance_hessian,
+};
 pub use edge_edge_distance_type::{
     EDGE_EDGE_PARALLEL_THRESHOLD, EdgeEdgeDistanceType, edge_edge_distance_type,
     edge_edge_parallel_distance_type,
@@ -50,5 +55,8 @@ pub use edge_edge_distance_type::{
 pub use edge_edge_mollifier::{
     EdgeEdgeMollifier, edge_edge_mollifier, edge_edge_mollifier_gradient,
     edge_edge_mollifier_hessian, edge_edge_mollifier_threshold,
+};
+pub use line_line_distance::{
+    LineLineDistance, line_line_distance, line_line_distance_gradient, line_line_distance_hessian,
 };
 pub use mollifier::{Mollifier, mollifier, mollifier_derivative, mollifier_second_derivative};
