@@ -2,4 +2,5 @@
 //!
 //! Case counts are small by default so CI stays fast; set `PROPTEST_CASES` to raise them.
 
+mod distance_edge_edge;
 mod distance_point;
