@@ -38,6 +38,14 @@ impl Pair {
         edge_edge_distance_type(&ea0, &ea1, &eb0, &eb1)
     }
 
+    /// The extent of the pair over its shorter edge, at least 1 (capped for zero-length edges).
+    fn lever(&self) -> f64 {
+        let [ea0, ea1, eb0, eb1] = self.vertices();
+        let shorter = (ea1 - ea0).norm().min((eb1 - eb0).norm());
+        let extent = (ea0 - eb0).norm().max((ea1 - eb1).norm()).max((ea0 - eb1).norm()).max((ea1 - eb0).norm());
+        (extent / shorter).clamp(1.0, 1e3)
+    }
+
     /// $\sin^2$ of the angle between the edges (0 for a zero-length edge).
     fn sin_squared(&self) -> f64 {
         let [ea0, ea1, eb0, eb1] = self.vertices();
@@ -47,15 +55,17 @@ impl Pair {
     }
 }
 
-/// Handwritten == autodiff to 1e-8, floors `1e-6 * scale` (gradient) and `1e-10` (Hessian).
+/// Handwritten == autodiff to 1e-8, floors `1e-6 * scale * lever^2` (gradient) and `1e-10`
+/// (Hessian), `lever` = the pair's extent over its shorter edge (at least 1).
 ///
 /// Where the true gradient vanishes (an endpoint on the other edge's line) both sides are
-/// rounding noise of size `eps * scale`; the gradient floor keeps that noise below 1e-8.
+/// rounding noise: a point-line gradient at distance r from a line of length l carries an
+/// error of about eps r (r / l)^2, which the floor keeps below 1e-8.
 fn assert_handwritten<E: Handwritten<12>>(energy: &E, pair: &Pair, what: &str) -> Result<(), TestCaseError> {
     let (value, g, h) = autodiff_hessian(energy, &pair.x);
     let (g_hand, h_hand) = (energy.gradient(&pair.x), energy.hessian(&pair.x));
     prop_assert!(value.is_finite() && g_hand.iter().chain(h_hand.iter()).all(|v| v.is_finite()));
-    let g_error = relative_error(&g_hand, &g, 1e-6 * pair.scale);
+    let g_error = relative_error(&g_hand, &g, 1e-6 * pair.scale * pair.lever().powi(2));
     let h_error = relative_error(&h_hand, &h, 1e-10);
     prop_assert!(g_error < 1e-8 && h_error < 1e-8, "{what} on {}: {g_error:e} {h_error:e} at {pair:?}", pair.kind);
     Ok(())
@@ -64,18 +74,19 @@ fn assert_handwritten<E: Handwritten<12>>(energy: &E, pair: &Pair, what: &str) -
 /// Autodiff == central differences to 1e-5 with a step well below the features of the pair.
 ///
 /// `feature` is the length over which the energy varies (an edge length, the angle times the
-/// scale); the step stays far below it. Skipped when `feature` is not resolvable by a
-/// step whose rounding error stays small.
+/// scale); the step stays far below it. Skipped when `feature` is below 1e-2 of the scale,
+/// where rounding in the differences dominates; handwritten == autodiff covers those inputs.
 fn assert_finite_differences<E: Handwritten<12>>(
     energy: &E,
     pair: &Pair,
     feature: f64,
     what: &str,
 ) -> Result<(), TestCaseError> {
-    if feature < 1e-3 * pair.scale {
+    if feature < 1e-2 * pair.scale {
         return Ok(());
     }
-    let step = (1e-6 * pair.scale).min(1e-4 * feature);
+    // Derivatives grow like the lever scale / feature: the step shrinks with its square.
+    let step = (1e-6 * pair.scale).min(1e-4 * feature * (feature / pair.scale).min(1.0));
     let options = CheckOptions {
         gradient_floor: 1e-3 * pair.scale,
         hessian_floor: 1e-6,
@@ -261,24 +272,25 @@ proptest! {
         };
         prop_assume!(eps_x > 0.0);
         let energy = EdgeEdgeMollifier { eps_x };
-        // The mollifier's gradient scales like 1/scale, so the floors are relative to it.
-        let scaled = Pair { scale: 1.0 / pair.scale, ..pair.clone() };
+        // Floors: 1e-6 of the sizes m'(x) |grad x| and m''(x) |grad x|^2 can reach, since
+        // m' vanishes at x = eps_x, where both sides are rounding noise of (eps_x - x).
+        let (u, v) = (ea1 - ea0, eb1 - eb0);
+        let grad_x = 2.0 * u.norm() * v.norm() * u.norm().max(v.norm());
+        let gradient_floor = 1e-6 * 2.0 / eps_x * grad_x;
+        let hessian_floor = 1e-6 * 2.0 / (eps_x * eps_x) * grad_x * grad_x;
         let (_, g, h) = autodiff_hessian(&energy, &pair.x);
-        let g_error = relative_error(&energy.gradient(&pair.x), &g, 1e-10 / pair.scale);
-        let h_error = relative_error(&energy.hessian(&pair.x), &h, 1e-10 / (pair.scale * pair.scale));
-        prop_assert!(g_error < 1e-8 && h_error < 1e-8, "{g_error:e} {h_error:e} at {scaled:?}");
+        let g_error = relative_error(&energy.gradient(&pair.x), &g, gradient_floor);
+        let h_error = relative_error(&energy.hessian(&pair.x), &h, hessian_floor);
+        prop_assert!(g_error < 1e-8 && h_error < 1e-8, "{g_error:e} {h_error:e} at {pair:?}");
         // m is only C1 at x = eps_x: skip finite differences whose stencil straddles it. m
         // ramps up over angles of about sqrt(eps_x / (|u|^2 |v|^2)); the step resolves that.
-        let (u, v) = (ea1 - ea0, eb1 - eb0);
         let ramp_angle = (eps_x / (u.norm_squared() * v.norm_squared())).sqrt();
         let feature = ramp_angle.min(1.0) * u.norm().min(v.norm());
         if (x - eps_x).abs() > 1e-3 * eps_x && feature > 1e-4 * pair.scale {
             let step = (1e-6 * pair.scale).min(1e-4 * feature);
-            // Floors: 1e-6 of the sizes m'(x) |grad x| and m''(x) |grad x|^2 can reach.
-            let grad_x = 2.0 * u.norm() * v.norm() * u.norm().max(v.norm());
             let options = CheckOptions {
-                gradient_floor: 1e-6 * 2.0 / eps_x * grad_x,
-                hessian_floor: 1e-6 * 2.0 / (eps_x * eps_x) * grad_x * grad_x,
+                gradient_floor,
+                hessian_floor,
                 relative_step: step / pair.x.amax().max(1.0),
             };
             let check = check_at(&energy, &pair.x, &options);
