@@ -31,6 +31,26 @@ pub enum Error {
         /// Why the value is not accepted.
         reason: String,
     },
+    /// A connectivity array (edges, faces, tetrahedra) refers to a vertex that does not exist.
+    #[error("{name}: row {index} refers to vertex {value}, but there are only {len} vertices (valid indices are 0..{len})")]
+    IndexOutOfRange {
+        /// The argument's name.
+        name: String,
+        /// The offending row.
+        index: usize,
+        /// The vertex index found in that row.
+        value: usize,
+        /// The number of vertices, one past the largest valid index.
+        len: usize,
+    },
+    /// A mesh file could not be read: it is missing, truncated or malformed.
+    #[error("{path}: {reason}")]
+    MeshFile {
+        /// The file's path (or `<memory>` for bytes parsed directly).
+        path: String,
+        /// What is wrong, with the line or element where it was found.
+        reason: String,
+    },
 }
 
 /// Shorthand for results of diffipc.

@@ -7,6 +7,7 @@
 #![warn(missing_docs)]
 
 pub mod error;
+pub mod mesh;
 pub mod scalar;
 pub mod verify;
 
