@@ -310,6 +310,9 @@ fn bad_collision_mesh_input_names_the_argument() {
     assert!(matches!(CollisionMesh::new(infinite, 3, edges.clone(), triangle.clone()), Err(Error::NotFinite { index: 0, .. })));
     assert!(matches!(CollisionMesh::new(positions[..8].to_vec(), 3, vec![], vec![]), Err(Error::Shape { name, .. }) if name == "rest_positions"));
     assert!(matches!(CollisionMesh::new(positions.clone(), 4, vec![], vec![]), Err(Error::OutOfRange { name, .. }) if name == "dim"));
+    let repeated = CollisionMesh::new(positions.clone(), 3, edges.clone(), vec![[0, 1, 2], [1, 1, 2]]);
+    assert!(matches!(&repeated, Err(Error::OutOfRange { name, reason }) if name == "faces" && reason.contains("row 1")), "{repeated:?}");
+    assert!(matches!(CollisionMesh::new(positions.clone(), 3, vec![[2, 2]], vec![]), Err(Error::OutOfRange { name, .. }) if name == "edges"));
     let missing = CollisionMesh::new(positions.clone(), 3, vec![[0, 1]], triangle.clone());
     assert!(matches!(&missing, Err(Error::OutOfRange { name, reason }) if name == "edges" && reason.contains("[1, 2]")), "{missing:?}");
 

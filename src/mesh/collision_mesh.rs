@@ -42,7 +42,8 @@ impl CollisionMesh {
     /// and faces; every face's three edges must be in `edges` (use [`edges`](super::edges)).
     ///
     /// Fails on a bad `dim`, a length not divisible by `dim`, NaN or infinite positions,
-    /// indices out of range, or a face edge missing from `edges`.
+    /// indices out of range, an edge or face repeating a vertex, or a face edge missing from
+    /// `edges`.
     pub fn new(rest_positions: Vec<f64>, dim: usize, edges: Vec<[usize; 2]>, faces: Vec<[usize; 3]>) -> Result<Self> {
         let num_vertices = check_positions("rest_positions", &rest_positions, dim, None)?;
         Self::build(rest_positions, dim, edges, faces, (0..num_vertices).collect(), num_vertices)
@@ -90,11 +91,23 @@ impl CollisionMesh {
         let num_vertices = rest_positions.len() / dim;
         check_indices("edges", &edges, num_vertices)?;
         check_indices("faces", &faces, num_vertices)?;
+        if let Some(index) = edges.iter().position(|e| e[0] == e[1]) {
+            return Err(Error::OutOfRange {
+                name: "edges".into(),
+                reason: format!("row {index} {:?} joins a vertex to itself; an edge needs 2 distinct vertices", edges[index]),
+            });
+        }
+        if let Some(index) = faces.iter().position(|f| f[0] == f[1] || f[1] == f[2] || f[2] == f[0]) {
+            return Err(Error::OutOfRange {
+                name: "faces".into(),
+                reason: format!("row {index} {:?} repeats a vertex; a face needs 3 distinct vertices", faces[index]),
+            });
+        }
         let faces_to_edges = faces_to_edges(&edges, &faces)?;
 
         let vertex_vertex = Adjacency::from_pairs(
             num_vertices,
-            edges.iter().filter(|e| e[0] != e[1]).flat_map(|e| [(e[0], e[1]), (e[1], e[0])]),
+            edges.iter().flat_map(|e| [(e[0], e[1]), (e[1], e[0])]),
         );
         let vertex_edge = Adjacency::from_pairs(num_vertices, edges.iter().enumerate().flat_map(|(i, e)| [(e[0], i), (e[1], i)]));
         let vertex_face = Adjacency::from_pairs(num_vertices, faces.iter().enumerate().flat_map(|(i, f)| f.map(|v| (v, i))));

@@ -26,7 +26,7 @@ pub fn check_dim(name: &str, dim: usize) -> Result<()> {
 /// many vertices it holds; with `expected_vertices` it must hold exactly that many.
 pub fn check_positions(name: &str, positions: &[f64], dim: usize, expected_vertices: Option<usize>) -> Result<usize> {
     check_dim("dim", dim)?;
-    if positions.len() % dim != 0 {
+    if !positions.len().is_multiple_of(dim) {
         return Err(Error::Shape {
             name: name.to_owned(),
             expected: format!("rows of {dim} coordinates (a flat length divisible by {dim})"),
@@ -34,14 +34,14 @@ pub fn check_positions(name: &str, positions: &[f64], dim: usize, expected_verti
         });
     }
     let num_vertices = positions.len() / dim;
-    if let Some(expected) = expected_vertices {
-        if num_vertices != expected {
-            return Err(Error::Shape {
-                name: name.to_owned(),
-                expected: format!("{expected} vertices x {dim} ({} values)", expected * dim),
-                got: format!("{num_vertices} vertices ({} values)", positions.len()),
-            });
-        }
+    if let Some(expected) = expected_vertices
+        && num_vertices != expected
+    {
+        return Err(Error::Shape {
+            name: name.to_owned(),
+            expected: format!("{expected} vertices x {dim} ({} values)", expected * dim),
+            got: format!("{num_vertices} vertices ({} values)", positions.len()),
+        });
     }
     check_finite(name, positions)?;
     Ok(num_vertices)

@@ -259,6 +259,8 @@ pub fn parse_ply(bytes: &[u8]) -> Result<TriangleMesh> {
                     }
                 }
             }
+            // An element without properties takes no bytes, whatever count it claims.
+            _ if element.properties.is_empty() => {}
             _ => {
                 for _ in 0..element.count {
                     for property in &element.properties {
