@@ -17,6 +17,19 @@ use super::tetrahedra_boundary_faces::tetrahedra_boundary_faces;
 /// Built once from rest positions; everything derived from connectivity and rest positions
 /// (adjacency, areas, codimensional elements, face-to-edge map) is computed at construction.
 /// Positions passed later (`vertices`) are flat row-major with [`Self::ndof`] entries.
+///
+/// ```
+/// use diffipc::mesh::{CollisionMesh, edges, generate};
+///
+/// let sphere = generate::icosphere(2, 1.0);
+/// let mesh = CollisionMesh::new(sphere.vertices.clone(), 3, edges(&sphere.faces), sphere.faces.clone())?;
+/// assert_eq!((mesh.num_vertices(), mesh.num_edges(), mesh.num_faces()), (162, 480, 320));
+/// // Vertex and edge areas each split the surface area (just under the sphere's 4π).
+/// let area: f64 = mesh.vertex_areas().iter().sum();
+/// let edge_area: f64 = mesh.edge_areas().iter().sum();
+/// assert!((area - edge_area).abs() < 1e-12 && area < 4.0 * std::f64::consts::PI && area > 12.0);
+/// # Ok::<(), diffipc::Error>(())
+/// ```
 #[derive(Debug, Clone)]
 pub struct CollisionMesh {
     dim: usize,
