@@ -4,3 +4,4 @@
 
 mod distance_edge_edge;
 mod distance_point;
+mod mesh;

@@ -8,6 +8,7 @@
 
 pub mod distance;
 pub mod error;
+pub mod mesh;
 pub mod scalar;
 pub mod verify;
 

@@ -1,3 +1,5 @@
 //! Integration tests of the public Rust API: one binary, one module per concern.
+
 mod distance_point;
+mod mesh;
 mod scalar;
