@@ -25,3 +25,18 @@ point_plane_distance_gradient = _plane_overload(
 point_plane_distance_hessian = _plane_overload(
     _core.point_plane_distance_hessian, _core.point_plane_distance_from_normal_hessian,
     "point_plane_distance_hessian")
+
+
+def edge_edge_mollifier(*args):
+    """Edge-edge mollifier, as IPC Toolkit overloads it.
+
+    ``edge_edge_mollifier(x, eps_x)``: the scalar mollifier of the squared cross-product
+    norm ``x``, ``m = (2 - x/eps_x)(x/eps_x)`` below ``eps_x`` and 1 beyond.
+    ``edge_edge_mollifier(ea0, ea1, eb0, eb1, eps_x)``: the same at
+    ``x = |(ea1 - ea0) x (eb1 - eb0)|^2``.
+    """
+    if len(args) == 2:
+        return _core.mollifier(*args)
+    if len(args) == 5:
+        return _core.edge_edge_mollifier(*args)
+    raise TypeError(f"edge_edge_mollifier(x, eps_x) or edge_edge_mollifier(ea0, ea1, eb0, eb1, eps_x): got {len(args)} arguments")

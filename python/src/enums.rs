@@ -31,6 +31,13 @@ macro_rules! mirror_enum {
             }
         }
 
+        impl $crate::enums::CoreArgument for $py {
+            type Core = $core;
+            fn to_core(self, _name: &str) -> pyo3::PyResult<$core> {
+                Ok(self.into())
+            }
+        }
+
         #[pyo3::pymethods]
         impl $py {
             /// The member's name, as in IPC Toolkit.
@@ -54,3 +61,23 @@ macro_rules! mirror_enum {
 }
 
 pub(crate) use mirror_enum;
+
+/// A Python argument checked and converted to the core's type, naming itself in errors.
+pub trait CoreArgument {
+    /// The core's type.
+    type Core;
+    /// The core value, or a `ValueError` naming `name`.
+    fn to_core(self, name: &str) -> pyo3::PyResult<Self::Core>;
+}
+
+/// A threshold or parameter: finite and not negative.
+impl CoreArgument for f64 {
+    type Core = f64;
+    fn to_core(self, name: &str) -> pyo3::PyResult<f64> {
+        if self.is_finite() && self >= 0.0 {
+            Ok(self)
+        } else {
+            Err(pyo3::exceptions::PyValueError::new_err(format!("{name}: must be finite and >= 0, got {self}")))
+        }
+    }
+}

@@ -15,7 +15,7 @@ N = 2000  # random inputs per function
 
 
 def close(a, b, scale, rtol=1e-10):
-    """|a - b|_inf <= rtol * max(|b|_inf, 1e-6 scale).
+    """|a - b|_inf <= rtol * max(|b|_inf, 1e-5 scale): 1e-10 relative, or about 5 ulps of the scale.
 
     The floor is what any two formulas can agree on: near contact (a point 1e-6 from the
     plane at unit scale) the squared distance keeps only about eps |x| / |r| of its digits.
@@ -23,7 +23,7 @@ def close(a, b, scale, rtol=1e-10):
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     assert a.shape == b.shape, (a.shape, b.shape)
     err = np.max(np.abs(a - b), initial=0.0)
-    ref = max(np.max(np.abs(b), initial=0.0), 1e-6 * scale)
+    ref = max(np.max(np.abs(b), initial=0.0), 1e-5 * scale)
     return err <= rtol * ref
 
 
@@ -164,8 +164,12 @@ def test_edge_edge_cross_squarednorm_and_mollifier(rng):
         rest = [x + 0.1 for x in a]
         eps_x = ipctk.edge_edge_mollifier_threshold(*rest)
         assert close(diffipc.edge_edge_mollifier_threshold(*rest), eps_x, 1.0)
-        # scale eps_x so that about half of the pairs are in the mollified range
-        eps_x = 2.0 * ipctk.edge_edge_cross_squarednorm(*a) * rng.uniform(0.1, 2.0)
+        # eps_x so that about half of the pairs are in the mollified range; for parallel
+        # pairs x is round-off, so x / eps_x would compare noise
+        x = ipctk.edge_edge_cross_squarednorm(*a)
+        if x < 1e-8:
+            continue
+        eps_x = 2.0 * x * rng.uniform(0.1, 2.0)
         for suffix in ("", "_gradient", "_hessian"):
             ours = getattr(diffipc, "edge_edge_mollifier" + suffix)(*a, eps_x)
             theirs = getattr(ipctk, "edge_edge_mollifier" + suffix)(*a, eps_x)
