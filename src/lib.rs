@@ -6,5 +6,6 @@
 //! handwritten f64 kernel gives the fast path. [`verify`] holds the two together.
 #![warn(missing_docs)]
 
+pub mod barrier;
 pub mod scalar;
 pub mod verify;
