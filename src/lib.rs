@@ -7,5 +7,6 @@
 #![warn(missing_docs)]
 
 pub mod barrier;
+pub mod linalg;
 pub mod scalar;
 pub mod verify;

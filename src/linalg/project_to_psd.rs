@@ -1,0 +1,31 @@
+use nalgebra::allocator::Allocator;
+use nalgebra::{DefaultAllocator, Dim, DimDiff, DimSub, OMatrix, U1};
+
+use super::PSDProjectionMethod;
+use super::symmetric_eigen::map_eigenvalues;
+
+/// The symmetric matrix `a` (lower triangle read) projected onto the positive semi-definite
+/// cone: with $a = V \operatorname{diag}(λ) V^T$, returns $V \operatorname{diag}(μ) V^T$ with
+/// $μ_i = \max(λ_i, 0)$ for [`PSDProjectionMethod::Clamp`], $|λ_i|$ for
+/// [`PSDProjectionMethod::Abs`], and `a` itself for [`PSDProjectionMethod::None`].
+///
+/// Works for fixed-size and dynamic matrices; an `a` already PSD is returned exactly.
+///
+/// ```
+/// use diffipc::linalg::{PSDProjectionMethod, project_to_psd};
+/// use nalgebra::Matrix2;
+/// let a = Matrix2::new(1.0, 2.0, 2.0, 1.0); // eigenvalues 3 and -1
+/// let p = project_to_psd(&a, PSDProjectionMethod::Clamp);
+/// assert!((p - Matrix2::new(1.5, 1.5, 1.5, 1.5)).amax() < 1e-14);
+/// ```
+pub fn project_to_psd<R>(a: &OMatrix<f64, R, R>, method: PSDProjectionMethod) -> OMatrix<f64, R, R>
+where
+    R: Dim + DimSub<U1>,
+    DefaultAllocator: Allocator<R, R> + Allocator<R> + Allocator<DimDiff<R, U1>>,
+{
+    match method {
+        PSDProjectionMethod::None => a.clone(),
+        PSDProjectionMethod::Clamp => map_eigenvalues(a, |lambda| if lambda < 0.0 { 0.0 } else { lambda }),
+        PSDProjectionMethod::Abs => map_eigenvalues(a, f64::abs),
+    }
+}
