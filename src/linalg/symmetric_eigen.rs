@@ -4,8 +4,9 @@ use nalgebra::{DefaultAllocator, Dim, DimDiff, DimSub, OMatrix, OVector, Symmetr
 /// Replace each eigenvalue λ of the symmetric matrix `a` (lower triangle read) by
 /// `map(λ)` and rebuild $V \operatorname{diag}(\mathrm{map}(λ)) V^T$.
 ///
-/// When `map` changes no eigenvalue the input is returned exactly (not a rounded
-/// reconstruction of it), so a matrix already in the cone is a fixed point. Non-finite input,
+/// When `map` changes no computed eigenvalue the input is returned exactly (not a rounded
+/// reconstruction of it), so a matrix safely inside the cone is a fixed point; one with an
+/// eigenvalue at rounding level of 0 may be rebuilt to rounding error. Non-finite input,
 /// or the (never observed) non-convergence of the QR iteration, gives a matrix of NaN.
 pub(crate) fn map_eigenvalues<R>(
     a: &OMatrix<f64, R, R>,
@@ -19,11 +20,11 @@ where
     if n == 0 {
         return a.clone();
     }
-    if !a.iter().all(|v| v.is_finite()) {
-        return a.map(|_| f64::NAN);
-    }
     let mut lower = a.clone();
     lower.fill_upper_triangle_with_lower_triangle();
+    if !lower.iter().all(|v| v.is_finite()) {
+        return a.map(|_| f64::NAN);
+    }
     // nalgebra's own `new` iterates without bound; 30 sweeps per eigenvalue is far beyond
     // what the implicit QR needs.
     let Some(eigen) = SymmetricEigen::try_new(lower.clone(), f64::EPSILON, 30 * n + 100) else {

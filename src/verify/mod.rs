@@ -4,10 +4,24 @@
 //! Works for any [`Energy`] written generically, a user's own included. [`check_at`]
 //! compares everything at one point; the errors are relative in the infinity norm with an
 //! absolute floor the caller scales to the input (see [`relative_error`]).
+//!
+//! [`KernelReport`] runs the check over a set of samples ([`samples`] generates hard ones)
+//! and times both derivative paths; a [`Report`] collects the rows of many kernels into a
+//! table with a pass/fail verdict against [`Tolerances`]. [`builtin_report`] is the report of
+//! every kernel of the crate (`cargo run --release --example verify_derivatives`).
 
+mod catalogue;
 mod finite_difference;
+mod kernel_report;
+mod report;
+pub mod samples;
+mod tolerances;
 
+pub use catalogue::builtin_report;
 pub use finite_difference::{finite_difference_gradient, finite_difference_hessian};
+pub use kernel_report::{KernelReport, finite_difference_steps};
+pub use report::Report;
+pub use tolerances::Tolerances;
 
 use nalgebra::{SMatrix, SVector};
 
@@ -47,7 +61,8 @@ pub struct CheckOptions {
     pub gradient_floor: f64,
     /// Absolute floor of the Hessian error's denominator.
     pub hessian_floor: f64,
-    /// Finite-difference step relative to `max(1, ‖x‖∞)`.
+    /// Finite-difference step relative to `max(1, ‖x‖∞)` ([`check_at`]; a [`KernelReport`]
+    /// tries smaller ones too, see [`finite_difference_steps`]).
     pub relative_step: f64,
 }
 
@@ -57,6 +72,11 @@ impl Default for CheckOptions {
     }
 }
 
+/// The finite-difference step of [`check_at`]: `relative_step * max(1, ‖x‖∞)`.
+fn default_step<const N: usize>(x: &SVector<f64, N>, options: &CheckOptions) -> f64 {
+    options.relative_step * x.amax().max(1.0)
+}
+
 /// Compare the derivatives of an energy without handwritten kernels: autodiff vs finite
 /// differences (the handwritten fields are NaN).
 pub fn check_autodiff_at<E: Energy<N> + ?Sized, const N: usize>(
@@ -64,8 +84,17 @@ pub fn check_autodiff_at<E: Energy<N> + ?Sized, const N: usize>(
     x: &SVector<f64, N>,
     options: &CheckOptions,
 ) -> PointCheck {
+    check_autodiff_at_with_step(energy, x, options, default_step(x, options))
+}
+
+/// [`check_autodiff_at`] with an explicit absolute finite-difference `step`.
+pub fn check_autodiff_at_with_step<E: Energy<N> + ?Sized, const N: usize>(
+    energy: &E,
+    x: &SVector<f64, N>,
+    options: &CheckOptions,
+    step: f64,
+) -> PointCheck {
     let (_, g_ad, h_ad) = autodiff_hessian(energy, x);
-    let step = options.relative_step * x.amax().max(1.0);
     let g_fd = finite_difference_gradient(|y| energy.value(y), x, step);
     let h_fd = finite_difference_hessian(|y| autodiff_gradient(energy, y).1, x, step);
     PointCheck {
@@ -82,8 +111,18 @@ pub fn check_at<E: Handwritten<N> + ?Sized, const N: usize>(
     x: &SVector<f64, N>,
     options: &CheckOptions,
 ) -> PointCheck {
+    check_at_with_step(energy, x, options, default_step(x, options))
+}
+
+/// [`check_at`] with an explicit absolute finite-difference `step`.
+pub fn check_at_with_step<E: Handwritten<N> + ?Sized, const N: usize>(
+    energy: &E,
+    x: &SVector<f64, N>,
+    options: &CheckOptions,
+    step: f64,
+) -> PointCheck {
     let (_, g_ad, h_ad) = autodiff_hessian(energy, x);
-    let mut check = check_autodiff_at(energy, x, options);
+    let mut check = check_autodiff_at_with_step(energy, x, options, step);
     check.gradient_handwritten_vs_autodiff =
         relative_error(&energy.gradient(x), &g_ad, options.gradient_floor);
     check.hessian_handwritten_vs_autodiff =

@@ -1,0 +1,41 @@
+//! Print the derivative report of every built-in kernel and fail when one is out of tolerance.
+//!
+//! `cargo run --release --example verify_derivatives [samples per kernel]`
+//!
+//! Each row checks a kernel at generated hard inputs: handwritten gradient and Hessian vs
+//! autodiff (relative, tolerance 1e-8), autodiff vs central differences (tolerance 1e-5),
+//! and the time per call of both paths. Kernels are registered in
+//! `diffipc::verify::builtin_report`, one line each.
+
+use std::process::ExitCode;
+
+use diffipc::verify::{Tolerances, builtin_report};
+
+fn main() -> ExitCode {
+    let samples = match std::env::args().nth(1).map(|arg| arg.parse::<usize>()) {
+        None => 2000,
+        Some(Ok(samples)) if samples > 0 => samples,
+        Some(_) => {
+            eprintln!("usage: verify_derivatives [samples per kernel, a positive integer]");
+            return ExitCode::from(2);
+        }
+    };
+    let tolerances = Tolerances::default();
+    let report = builtin_report(samples, 0x1FC0_DE);
+    println!("{report}");
+    let failing = report.failing(&tolerances);
+    if failing.is_empty() {
+        println!(
+            "all {} kernels within tolerance (handwritten vs autodiff {:.0e}, autodiff vs finite differences {:.0e})",
+            report.rows.len(),
+            tolerances.handwritten_vs_autodiff,
+            tolerances.autodiff_vs_finite_difference
+        );
+        ExitCode::SUCCESS
+    } else {
+        for row in failing {
+            eprintln!("out of tolerance: {}", row.name);
+        }
+        ExitCode::FAILURE
+    }
+}
