@@ -1,5 +1,5 @@
 use nalgebra::allocator::Allocator;
-use nalgebra::{DefaultAllocator, Dim, DimDiff, DimSub, OMatrix, U1};
+use nalgebra::{DefaultAllocator, Dim, OMatrix};
 
 use super::symmetric_eigen::map_eigenvalues;
 
@@ -11,8 +11,8 @@ use super::symmetric_eigen::map_eigenvalues;
 /// smaller than `eps` are kept. An `a` with no eigenvalue `<= 0` is returned exactly.
 pub fn project_to_pd<R>(a: &OMatrix<f64, R, R>, eps: f64) -> OMatrix<f64, R, R>
 where
-    R: Dim + DimSub<U1>,
-    DefaultAllocator: Allocator<R, R> + Allocator<R> + Allocator<DimDiff<R, U1>>,
+    R: Dim,
+    DefaultAllocator: Allocator<R, R>,
 {
     map_eigenvalues(a, |lambda| if lambda <= 0.0 { eps } else { lambda })
 }

@@ -1,5 +1,5 @@
 use nalgebra::allocator::Allocator;
-use nalgebra::{DefaultAllocator, Dim, DimDiff, DimSub, OMatrix, U1};
+use nalgebra::{DefaultAllocator, Dim, OMatrix};
 
 use super::PSDProjectionMethod;
 use super::symmetric_eigen::map_eigenvalues;
@@ -9,7 +9,8 @@ use super::symmetric_eigen::map_eigenvalues;
 /// $μ_i = \max(λ_i, 0)$ for [`PSDProjectionMethod::Clamp`], $|λ_i|$ for
 /// [`PSDProjectionMethod::Abs`], and `a` itself for [`PSDProjectionMethod::None`].
 ///
-/// Works for fixed-size and dynamic matrices; an `a` already PSD is returned exactly.
+/// Works for fixed-size and dynamic matrices (code generic over `const N` needs no extra
+/// bound); an `a` safely inside the cone is returned exactly.
 ///
 /// ```
 /// use diffipc::linalg::{PSDProjectionMethod, project_to_psd};
@@ -20,8 +21,8 @@ use super::symmetric_eigen::map_eigenvalues;
 /// ```
 pub fn project_to_psd<R>(a: &OMatrix<f64, R, R>, method: PSDProjectionMethod) -> OMatrix<f64, R, R>
 where
-    R: Dim + DimSub<U1>,
-    DefaultAllocator: Allocator<R, R> + Allocator<R> + Allocator<DimDiff<R, U1>>,
+    R: Dim,
+    DefaultAllocator: Allocator<R, R>,
 {
     match method {
         PSDProjectionMethod::None => a.clone(),

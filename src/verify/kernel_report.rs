@@ -3,7 +3,7 @@ use std::time::{Duration, Instant};
 
 use nalgebra::SVector;
 
-use super::{CheckOptions, Tolerances, check_autodiff_at_with_step, relative_error};
+use super::{CheckOptions, Tolerances, check_autodiff_at_best_step, relative_error};
 use crate::scalar::{Energy, Handwritten, autodiff_hessian};
 
 /// How long each derivative path is timed per kernel (repeating the samples as needed).
@@ -36,41 +36,6 @@ fn worst(a: f64, b: f64) -> f64 {
     if a.is_nan() || b.is_nan() { f64::NAN } else { a.max(b) }
 }
 
-/// The finite-difference steps a report tries at `x`, by decades: from [`super::check_at`]'s
-/// `relative_step * max(1, ‖x‖∞)` down to `relative_step * ‖x‖∞ * 1e-4`, at most 20 of them.
-///
-/// No single step suits every input: a barrier at $d = 10^{-8} \hat d$ needs a step below
-/// `d`, the same barrier just below $\hat d$ needs one far below the gap to $\hat d$, and a
-/// smooth kernel needs a large one against rounding. A correct gradient agrees with central
-/// differences at some step of the ladder; a wrong one at none.
-pub fn finite_difference_steps<const N: usize>(x: &SVector<f64, N>, options: &CheckOptions) -> Vec<f64> {
-    let size = x.amax();
-    let largest = options.relative_step * size.max(1.0);
-    let smallest = if size > 0.0 { options.relative_step * size * 1e-4 } else { largest };
-    let mut steps = vec![largest];
-    while steps.len() < 20 && steps[steps.len() - 1] / 10.0 >= smallest * (1.0 - 1e-12) {
-        steps.push(steps[steps.len() - 1] / 10.0);
-    }
-    steps
-}
-
-/// The smallest finite-difference errors over [`finite_difference_steps`] (NaN only when
-/// every step gives NaN, e.g. when autodiff itself is NaN).
-fn best_finite_difference_check<E: Energy<N> + ?Sized, const N: usize>(
-    energy: &E,
-    x: &SVector<f64, N>,
-    options: &CheckOptions,
-) -> (f64, f64) {
-    let (mut gradient, mut hessian) = (f64::NAN, f64::NAN);
-    for step in finite_difference_steps(x, options) {
-        let check = check_autodiff_at_with_step(energy, x, options, step);
-        // f64::min keeps the non-NaN operand: a step across a pole does not count.
-        gradient = gradient.min(check.gradient_autodiff_vs_finite_difference);
-        hessian = hessian.min(check.hessian_autodiff_vs_finite_difference);
-    }
-    (gradient, hessian)
-}
-
 /// Seconds per call of `f` over the samples, repeated until [`TIMING_BUDGET`] is spent.
 fn seconds_per_call<const N: usize, T>(samples: &[SVector<f64, N>], f: impl Fn(&SVector<f64, N>) -> T) -> f64 {
     if samples.is_empty() {
@@ -89,7 +54,7 @@ fn seconds_per_call<const N: usize, T>(samples: &[SVector<f64, N>], f: impl Fn(&
 
 impl KernelReport {
     /// Check a kernel with handwritten derivatives at every sample: handwritten vs autodiff,
-    /// autodiff vs central differences (best of [`finite_difference_steps`]), and time both
+    /// autodiff vs central differences (best of [`finite_difference_steps`](super::finite_difference_steps)), and time both
     /// paths.
     pub fn handwritten<E: Handwritten<N> + ?Sized, const N: usize>(
         name: &str,
@@ -112,7 +77,7 @@ impl KernelReport {
     }
 
     /// Check an energy without handwritten derivatives: autodiff vs central differences at
-    /// every sample (best of [`finite_difference_steps`]), and time autodiff.
+    /// every sample (best of [`finite_difference_steps`](super::finite_difference_steps)), and time autodiff.
     pub fn autodiff_only<E: Energy<N> + ?Sized, const N: usize>(
         name: &str,
         energy: &E,
@@ -121,7 +86,9 @@ impl KernelReport {
     ) -> Self {
         let mut finite_difference = 0.0;
         for x in samples {
-            let (gradient, hessian) = best_finite_difference_check(energy, x, options);
+            let check = check_autodiff_at_best_step(energy, x, options);
+            let (gradient, hessian) =
+                (check.gradient_autodiff_vs_finite_difference, check.hessian_autodiff_vs_finite_difference);
             finite_difference = worst(finite_difference, worst(gradient, hessian));
         }
         Self {

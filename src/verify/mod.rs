@@ -10,6 +10,7 @@
 //! table with a pass/fail verdict against [`Tolerances`]. [`builtin_report`] is the report of
 //! every kernel of the crate (`cargo run --release --example verify_derivatives`).
 
+mod best_step;
 mod catalogue;
 mod finite_difference;
 mod kernel_report;
@@ -17,9 +18,10 @@ mod report;
 pub mod samples;
 mod tolerances;
 
+pub use best_step::{check_at_best_step, check_autodiff_at_best_step, finite_difference_steps};
 pub use catalogue::builtin_report;
 pub use finite_difference::{finite_difference_gradient, finite_difference_hessian};
-pub use kernel_report::{KernelReport, finite_difference_steps};
+pub use kernel_report::KernelReport;
 pub use report::Report;
 pub use tolerances::Tolerances;
 
