@@ -7,8 +7,13 @@
 //! so [`crate::verify`] can check the handwritten derivatives against autodiff.
 //!
 //! Every barrier here is 0 on `d >= dhat`. On `d <= 0` (penetration) the logarithmic barriers
-//! return `+inf` with zero derivatives, as IPC Toolkit 1.6.1 does; the cubic barrier is a
-//! polynomial and is continued below 0 (also as IPC Toolkit does).
+//! return `+inf` with zero derivatives, as IPC Toolkit 1.6.1 does for the clamped log family
+//! (its two-stage barrier gives NaN there instead); the cubic barrier is a polynomial and is
+//! continued below 0, as in IPC Toolkit. Autodiff of the generic value agrees: `+inf` is a
+//! constant.
+//!
+//! Values and derivatives are accurate to a few ulps on all of $(0, \hat d)$, also just below
+//! $\hat d$, where they vanish: $\ln(d / \hat d)$ is taken through `ln_1p` there.
 
 mod barrier_energy;
 mod clamped_log_barrier;
@@ -33,6 +38,19 @@ use crate::scalar::Scalar;
 ///
 /// `value` is written once for any scalar; `first_derivative` and `second_derivative` are
 /// its closed-form derivatives with respect to `d`, in f64.
+///
+/// ```
+/// use diffipc::barrier::{Barrier, BarrierEnergy, ClampedLogBarrier};
+/// use diffipc::scalar::autodiff_hessian;
+/// use nalgebra::SVector;
+/// let (d, dhat) = (2e-4, 1e-3);
+/// let (_, gradient, hessian) =
+///     autodiff_hessian(&BarrierEnergy::new(ClampedLogBarrier, dhat), &SVector::<f64, 1>::new(d));
+/// let first = ClampedLogBarrier.first_derivative(d, dhat);
+/// assert!((gradient[0] - first).abs() <= 1e-14 * first.abs());
+/// let second = ClampedLogBarrier.second_derivative(d, dhat);
+/// assert!((hessian[(0, 0)] - second).abs() <= 1e-14 * second);
+/// ```
 pub trait Barrier: Send + Sync {
     /// The barrier $b(d, \hat d)$.
     fn value<D: Scalar>(&self, d: D, dhat: f64) -> D;
