@@ -6,8 +6,10 @@
 //! handwritten f64 kernel gives the fast path. [`verify`] holds the two together.
 #![warn(missing_docs)]
 
+pub mod barrier;
 pub mod distance;
 pub mod error;
+pub mod linalg;
 pub mod mesh;
 pub mod scalar;
 pub mod verify;

@@ -1,5 +1,8 @@
 //! Integration tests of the public Rust API: one binary, one module per concern.
 
+mod barrier;
 mod distance_point;
+mod linalg;
 mod mesh;
 mod scalar;
+mod verify;
