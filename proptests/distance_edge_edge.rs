@@ -12,12 +12,17 @@ use proptest::test_runner::TestCaseError;
 
 /// `PROPTEST_CASES` if set, else `default`.
 fn cases(default: u32) -> u32 {
-    std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(default)
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
 }
 
 const TYPES: [EdgeEdgeDistanceType; 10] = {
     use EdgeEdgeDistanceType::*;
-    [EA0_EB0, EA0_EB1, EA1_EB0, EA1_EB1, EA_EB0, EA_EB1, EA0_EB, EA1_EB, EA_EB, AUTO]
+    [
+        EA0_EB0, EA0_EB1, EA1_EB0, EA1_EB1, EA_EB0, EA_EB1, EA0_EB, EA1_EB, EA_EB, AUTO,
+    ]
 };
 
 /// An edge pair, flattened, with its coordinate scale and a label of how it was made.
@@ -42,7 +47,11 @@ impl Pair {
     fn lever(&self) -> f64 {
         let [ea0, ea1, eb0, eb1] = self.vertices();
         let shorter = (ea1 - ea0).norm().min((eb1 - eb0).norm());
-        let extent = (ea0 - eb0).norm().max((ea1 - eb1).norm()).max((ea0 - eb1).norm()).max((ea1 - eb0).norm());
+        let extent = (ea0 - eb0)
+            .norm()
+            .max((ea1 - eb1).norm())
+            .max((ea0 - eb1).norm())
+            .max((ea1 - eb0).norm());
         (extent / shorter).clamp(1.0, 1e3)
     }
 
@@ -51,7 +60,11 @@ impl Pair {
         let [ea0, ea1, eb0, eb1] = self.vertices();
         let (u, v) = (ea1 - ea0, eb1 - eb0);
         let ac = u.norm_squared() * v.norm_squared();
-        if ac == 0.0 { 0.0 } else { u.cross(&v).norm_squared() / ac }
+        if ac == 0.0 {
+            0.0
+        } else {
+            u.cross(&v).norm_squared() / ac
+        }
     }
 }
 
@@ -61,13 +74,21 @@ impl Pair {
 /// Where the true gradient vanishes (an endpoint on the other edge's line) both sides are
 /// rounding noise: a point-line gradient at distance r from a line of length l carries an
 /// error of about eps r (r / l)^2, which the floor keeps below 1e-8.
-fn assert_handwritten<E: Handwritten<12>>(energy: &E, pair: &Pair, what: &str) -> Result<(), TestCaseError> {
+fn assert_handwritten<E: Handwritten<12>>(
+    energy: &E,
+    pair: &Pair,
+    what: &str,
+) -> Result<(), TestCaseError> {
     let (value, g, h) = autodiff_hessian(energy, &pair.x);
     let (g_hand, h_hand) = (energy.gradient(&pair.x), energy.hessian(&pair.x));
     prop_assert!(value.is_finite() && g_hand.iter().chain(h_hand.iter()).all(|v| v.is_finite()));
     let g_error = relative_error(&g_hand, &g, 1e-6 * pair.scale * pair.lever().powi(2));
     let h_error = relative_error(&h_hand, &h, 1e-10);
-    prop_assert!(g_error < 1e-8 && h_error < 1e-8, "{what} on {}: {g_error:e} {h_error:e} at {pair:?}", pair.kind);
+    prop_assert!(
+        g_error < 1e-8 && h_error < 1e-8,
+        "{what} on {}: {g_error:e} {h_error:e} at {pair:?}",
+        pair.kind
+    );
     Ok(())
 }
 
@@ -125,7 +146,11 @@ fn unit3() -> impl Strategy<Value = Vector3<f64>> {
 /// A unit vector perpendicular to `d` (`d` nonzero), built from `seed`.
 fn perpendicular(d: &Vector3<f64>, seed: &Vector3<f64>) -> Vector3<f64> {
     let p = d.cross(seed);
-    let p = if p.norm_squared() > 1e-12 { p } else { d.cross(&Vector3::new(d.y, d.z, -d.x + 0.5)) };
+    let p = if p.norm_squared() > 1e-12 {
+        p
+    } else {
+        d.cross(&Vector3::new(d.y, d.z, -d.x + 0.5))
+    };
     p.normalize()
 }
 
@@ -134,43 +159,66 @@ fn perpendicular(d: &Vector3<f64>, seed: &Vector3<f64>) -> Vector3<f64> {
 fn edge_pair() -> impl Strategy<Value = Pair> {
     (
         [unit3(), unit3(), unit3(), unit3(), unit3()],
-        (-9.0..-3.0f64, -9.0..-2.0f64, 0.1..0.9f64, 0.1..0.9f64, 0.3..1.5f64),
+        (
+            -9.0..-3.0f64,
+            -9.0..-2.0f64,
+            0.1..0.9f64,
+            0.1..0.9f64,
+            0.3..1.5f64,
+        ),
         0..6usize,
         scale(),
     )
-        .prop_map(|([a0, a1, b0, b1, seed], (log_angle, log_offset, s, t, length), kind, scale)| {
-            let angle = 10f64.powf(log_angle);
-            let offset = 10f64.powf(log_offset);
-            let (points, kind) = match kind {
-                0 => ([a0, a1, b0, b1], "uniform"),
-                1 | 2 => {
-                    // Edge b is edge a's direction rotated by `angle`, placed near it.
-                    let d = (a1 - a0).normalize();
-                    let e = angle.cos() * d + angle.sin() * perpendicular(&d, &seed);
-                    let base = if kind == 1 { b0 } else { a0 + s * (a1 - a0) + offset * seed };
-                    ([a0, a1, base, base + length * e], "nearly parallel")
-                }
-                3 => {
-                    let d = a1 - a0;
-                    let base = if s < 0.5 { b0 } else { a0 + 2.0 * (t - 0.5) * d * 2.0 };
-                    ([a0, a1, base, base + (length - 0.9) * 2.0 * d], "parallel or collinear")
-                }
-                4 => {
-                    // Edges crossing at parameters s, t, separated by `offset` along their normal.
-                    let (u, v) = (a1 - a0, b1 - b0);
-                    let n = u.cross(&v).normalize();
-                    let shift = a0 + s * u - (b0 + t * v) + offset * n;
-                    ([a0, a1, b0 + shift, b1 + shift], "crossing")
-                }
-                _ => {
-                    // ea0 just off the interior of edge b.
-                    let p = b0 + s * (b1 - b0) + offset * perpendicular(&(b1 - b0), &seed);
-                    ([p, a1, b0, b1], "endpoint near edge")
-                }
-            };
-            let x = SVector::from_iterator(points.iter().flat_map(|v| (v * scale).iter().copied().collect::<Vec<_>>()));
-            Pair { x, scale, kind }
-        })
+        .prop_map(
+            |([a0, a1, b0, b1, seed], (log_angle, log_offset, s, t, length), kind, scale)| {
+                let angle = 10f64.powf(log_angle);
+                let offset = 10f64.powf(log_offset);
+                let (points, kind) = match kind {
+                    0 => ([a0, a1, b0, b1], "uniform"),
+                    1 | 2 => {
+                        // Edge b is edge a's direction rotated by `angle`, placed near it.
+                        let d = (a1 - a0).normalize();
+                        let e = angle.cos() * d + angle.sin() * perpendicular(&d, &seed);
+                        let base = if kind == 1 {
+                            b0
+                        } else {
+                            a0 + s * (a1 - a0) + offset * seed
+                        };
+                        ([a0, a1, base, base + length * e], "nearly parallel")
+                    }
+                    3 => {
+                        let d = a1 - a0;
+                        let base = if s < 0.5 {
+                            b0
+                        } else {
+                            a0 + 2.0 * (t - 0.5) * d * 2.0
+                        };
+                        (
+                            [a0, a1, base, base + (length - 0.9) * 2.0 * d],
+                            "parallel or collinear",
+                        )
+                    }
+                    4 => {
+                        // Edges crossing at parameters s, t, separated by `offset` along their normal.
+                        let (u, v) = (a1 - a0, b1 - b0);
+                        let n = u.cross(&v).normalize();
+                        let shift = a0 + s * u - (b0 + t * v) + offset * n;
+                        ([a0, a1, b0 + shift, b1 + shift], "crossing")
+                    }
+                    _ => {
+                        // ea0 just off the interior of edge b.
+                        let p = b0 + s * (b1 - b0) + offset * perpendicular(&(b1 - b0), &seed);
+                        ([p, a1, b0, b1], "endpoint near edge")
+                    }
+                };
+                let x = SVector::from_iterator(
+                    points
+                        .iter()
+                        .flat_map(|v| (v * scale).iter().copied().collect::<Vec<_>>()),
+                );
+                Pair { x, scale, kind }
+            },
+        )
 }
 
 /// Whether a forced type's formula is defined and well-conditioned at `pair`: line-line only

@@ -1,2 +1,3 @@
 //! Integration tests of the public Rust API: one binary, one module per concern.
+mod distance_edge_edge;
 mod scalar;

@@ -124,7 +124,9 @@ pub struct EdgeEdgeDistance {
 
 impl Default for EdgeEdgeDistance {
     fn default() -> Self {
-        Self { dtype: EdgeEdgeDistanceType::AUTO }
+        Self {
+            dtype: EdgeEdgeDistanceType::AUTO,
+        }
     }
 }
 

@@ -79,5 +79,6 @@ impl_stencil_energy!(
     vertices = [0, 1, 2, 3],
     edge_edge_mollifier,
     edge_edge_mollifier_gradient,
-    edge_edge_mollifier_hessian, self.eps_x
+    edge_edge_mollifier_hessian,
+    self.eps_x
 );
