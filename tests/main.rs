@@ -1,3 +1,4 @@
 //! Integration tests of the public Rust API: one binary, one module per concern.
 mod distance_edge_edge;
+mod distance_point;
 mod scalar;
