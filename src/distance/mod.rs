@@ -84,10 +84,3 @@ pub use line_line_distance::{
     LineLineDistance, line_line_distance, line_line_distance_gradient, line_line_distance_hessian,
 };
 pub use mollifier::{Mollifier, mollifier, mollifier_derivative, mollifier_second_derivative};
-pub use point_triangle_distance::{
-    PointTriangleDistance, point_triangle_distance, point_triangle_distance_gradient,
-    point_triangle_distance_hessian,
-};
-pub use point_triangle_distance_type::{
-    PointTriangleDistanceType, is_triangle_degenerate, point_triangle_distance_type,
-};
