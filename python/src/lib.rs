@@ -2,15 +2,19 @@
 //! arrays and errors are converted here, no physics is written here.
 
 mod arrays;
+mod barrier;
 mod convert;
 mod distance;
 mod enums;
+mod linalg;
 
 use pyo3::prelude::*;
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    barrier::register(m)?;
     distance::register(m)?;
+    linalg::register(m)?;
     Ok(())
 }

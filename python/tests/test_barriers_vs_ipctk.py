@@ -16,8 +16,10 @@ def rel_close(a, b, rtol=1e-10, floor=1e-300):
 
 def samples(rng, n=3000):
     dhat = 10.0 ** rng.uniform(-6, 0, n)
-    # d across (0, 2 dhat): near 0, near dhat and beyond
-    frac = np.concatenate([10.0 ** rng.uniform(-12, 0, n // 3), 1 - 10.0 ** rng.uniform(-12, -1, n // 3),
+    # d across (0, 2 dhat): near 0, near dhat and beyond. Closer to dhat than 1e-5 ipctk's
+    # ln(d / dhat) loses digits (diffipc takes it through ln_1p); tests/barrier.rs checks
+    # diffipc there against exact arithmetic.
+    frac = np.concatenate([10.0 ** rng.uniform(-12, 0, n // 3), 1 - 10.0 ** rng.uniform(-5, -1, n // 3),
                            rng.uniform(0, 2, n - 2 * (n // 3))])
     return list(zip(frac * dhat, dhat))
 
