@@ -12,7 +12,7 @@ from typing import Callable
 
 import numpy as np
 
-__all__ = ["Check", "check_gradient", "check_hessian", "finite_difference_gradient", "finite_difference_jacobian"]
+__all__ = ["STEP_LADDER", "Check", "check_gradient", "check_hessian", "finite_difference_gradient", "finite_difference_jacobian"]
 
 
 @dataclass(frozen=True)
@@ -93,24 +93,52 @@ def _relative_error(analytic: np.ndarray, reference: np.ndarray, floor: float) -
     return diff / max(float(np.max(np.abs(reference), initial=0.0)), floor)
 
 
+#: Relative steps tried when none is given: no single step suits every function (near a
+#: barrier's pole the step must be far below the distance), so the best of a decade ladder
+#: is kept. A wrong derivative is wrong at every step and still fails.
+STEP_LADDER = (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8)
+
+
+def _best(analytic: np.ndarray, differences, steps, floor: float, tolerance: float) -> Check:
+    best = None
+    for step in steps:
+        fd = differences(step)
+        check = Check(_relative_error(analytic, fd, floor), tolerance, analytic, fd)
+        if best is None or check.error < best.error:
+            best = check
+    return best
+
+
+def _steps(relative_step):
+    return STEP_LADDER if relative_step is None else (relative_step,)
+
+
 def check_gradient(fun: Callable, grad: Callable, x, tolerance: float = 1e-6,
-                   relative_step: float = 1e-6, floor: float = 1e-10) -> Check:
-    """Compare ``grad(x)`` with central differences of ``fun`` at ``x``."""
+                   relative_step: float | None = None, floor: float = 1e-10) -> Check:
+    """Compare ``grad(x)`` with central differences of ``fun`` at ``x``.
+
+    With ``relative_step=None`` the best step of :data:`STEP_LADDER` is used.
+    """
     x = _as_point(x)
     analytic = np.ravel(_dense(grad(x)))
     if analytic.shape != x.shape:
         raise ValueError(f"grad: returned shape {analytic.shape}, expected {x.shape}")
-    fd = finite_difference_gradient(fun, x, relative_step)
-    return Check(_relative_error(analytic, fd, floor), tolerance, analytic, fd)
+    return _best(analytic, lambda h: finite_difference_gradient(fun, x, h), _steps(relative_step), floor, tolerance)
 
 
 def check_hessian(grad: Callable, hess: Callable, x, tolerance: float = 1e-6,
-                  relative_step: float = 1e-6, floor: float = 1e-10) -> Check:
-    """Compare ``hess(x)`` (dense or scipy.sparse) with central differences of ``grad`` at ``x``."""
+                  relative_step: float | None = None, floor: float = 1e-10) -> Check:
+    """Compare ``hess(x)`` (dense or scipy.sparse) with central differences of ``grad`` at ``x``.
+
+    With ``relative_step=None`` the best step of :data:`STEP_LADDER` is used.
+    """
     x = _as_point(x)
     analytic = _dense(hess(x))
     if analytic.shape != (x.size, x.size):
         raise ValueError(f"hess: returned shape {analytic.shape}, expected {(x.size, x.size)}")
-    fd = finite_difference_jacobian(grad, x, relative_step)
-    fd = 0.5 * (fd + fd.T)
-    return Check(_relative_error(analytic, fd, floor), tolerance, analytic, fd)
+
+    def differences(h):
+        fd = finite_difference_jacobian(grad, x, h)
+        return 0.5 * (fd + fd.T)
+
+    return _best(analytic, differences, _steps(relative_step), floor, tolerance)
