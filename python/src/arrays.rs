@@ -20,9 +20,9 @@ impl<const K: usize> Points<K> {
     pub fn read(names: [&str; K], objs: [&Bound<'_, PyAny>; K]) -> PyResult<Self> {
         let (dim, values) = points(names, objs)?;
         Ok(if dim == 2 {
-            Points::D2(values.map(|v| SVector::from_column_slice(&v)))
+            Points::D2(values.map(|c| SVector::from_column_slice(&c.values[..2])))
         } else {
-            Points::D3(values.map(|v| SVector::from_column_slice(&v)))
+            Points::D3(values.map(|c| SVector::from_column_slice(&c.values)))
         })
     }
 

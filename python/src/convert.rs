@@ -1,6 +1,6 @@
 //! Conversions between numpy and the core's types, and the mapping of core errors to Python.
 
-use numpy::{AllowTypeChange, PyArrayLikeDyn, PyUntypedArrayMethods};
+use numpy::{AllowTypeChange, PyArray1, PyArrayLikeDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
@@ -21,9 +21,36 @@ impl<T> IntoPy<T> for diffipc::Result<T> {
     }
 }
 
+/// The coordinates of one 2D or 3D point (`values[..dim]`).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Coordinates {
+    /// The coordinates, zero-padded to 3.
+    pub values: [f64; 3],
+    /// 2 or 3.
+    pub dim: usize,
+}
+
+impl Coordinates {
+    fn from_slice(name: &str, values: &[f64]) -> PyResult<Self> {
+        diffipc::error::check_finite(name, values).py()?;
+        let mut out = Coordinates { values: [0.0; 3], dim: values.len() };
+        out.values[..values.len()].copy_from_slice(values);
+        Ok(out)
+    }
+}
+
 /// Reads a point (any array-like of 2 or 3 numbers, float32 or float64, shape (d,) or (d, 1))
 /// as finite f64 coordinates, naming `name` in every error.
-pub fn point(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+pub fn point(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Coordinates> {
+    // The common case, a float64 vector, is read directly; anything else goes through
+    // numpy's conversion (dtype change, lists, column vectors).
+    if let Ok(array) = obj.cast::<PyArray1<f64>>() {
+        let readonly = array.readonly();
+        let view = readonly.as_array();
+        if let (2 | 3, Some(values)) = (view.len(), view.as_slice()) {
+            return Coordinates::from_slice(name, values);
+        }
+    }
     let array: PyArrayLikeDyn<'_, f64, AllowTypeChange> = obj.extract().map_err(|_| {
         PyValueError::new_err(format!("{name}: expected an array of 2 or 3 numbers, got {}", describe(obj)))
     })?;
@@ -37,28 +64,24 @@ pub fn point(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
         return Err(PyValueError::new_err(format!("{name}: expected 2 or 3 coordinates, got shape {shape:?}")));
     }
     let values: Vec<f64> = array.as_array().iter().copied().collect();
-    diffipc::error::check_finite(name, &values).py()?;
-    Ok(values)
+    Coordinates::from_slice(name, &values)
 }
 
 /// Reads several points of one common dimension; `names` name them in errors.
-pub fn points<const K: usize>(names: [&str; K], objs: [&Bound<'_, PyAny>; K]) -> PyResult<(usize, [Vec<f64>; K])> {
-    let mut out: [Vec<f64>; K] = std::array::from_fn(|_| Vec::new());
+pub fn points<const K: usize>(names: [&str; K], objs: [&Bound<'_, PyAny>; K]) -> PyResult<(usize, [Coordinates; K])> {
+    let mut out = [Coordinates::default(); K];
     for k in 0..K {
         out[k] = point(names[k], objs[k])?;
     }
-    let dim = out[0].len();
-    if let Some(k) = (1..K).find(|&k| out[k].len() != dim) {
+    let dim = out[0].dim;
+    if let Some(k) = (1..K).find(|&k| out[k].dim != dim) {
         return Err(PyValueError::new_err(format!(
             "{}: has {} coordinates but {} has {dim}; all points must have the same dimension",
-            names[k],
-            out[k].len(),
-            names[0]
+            names[k], out[k].dim, names[0]
         )));
     }
     Ok((dim, out))
 }
-
 
 /// A short description of a Python object for error messages.
 pub fn describe(obj: &Bound<'_, PyAny>) -> String {
