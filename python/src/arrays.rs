@@ -1,7 +1,7 @@
 //! Small fixed-size points in, numpy arrays out.
 
 use nalgebra::{SMatrix, SVector};
-use numpy::{PyArray1, PyArray2, PyArrayMethods};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
@@ -44,4 +44,71 @@ pub fn vector<'py, const N: usize>(py: Python<'py>, v: &SVector<f64, N>) -> Boun
 pub fn matrix<'py, const R: usize, const C: usize>(py: Python<'py>, m: &SMatrix<f64, R, C>) -> Bound<'py, PyArray2<f64>> {
     let row_major: Vec<f64> = m.transpose().as_slice().to_vec();
     PyArray1::from_vec(py, row_major).reshape([R, C]).expect("R * C entries reshape to (R, C)")
+}
+
+/// Reads an (N, d) array of finite coordinates (any real dtype and memory order) as a flat
+/// row-major vector; `dims` lists the accepted d. Returns the values and d.
+pub fn positions(name: &str, obj: &Bound<'_, PyAny>, dims: &[usize]) -> PyResult<(Vec<f64>, usize)> {
+    let array: numpy::PyArrayLike2<'_, f64, numpy::AllowTypeChange> = obj
+        .extract()
+        .map_err(|_| PyValueError::new_err(format!("{name}: expected a 2-D array of shape (num_vertices, dim) of numbers")))?;
+    let [rows, cols] = [array.shape()[0], array.shape()[1]];
+    if !dims.contains(&cols) {
+        return Err(PyValueError::new_err(format!(
+            "{name}: expected shape (num_vertices, {}), got ({rows}, {cols})",
+            dims.iter().map(|d| d.to_string()).collect::<Vec<_>>().join(" or ")
+        )));
+    }
+    let view = array.as_array();
+    let values: Vec<f64> = match view.as_slice() {
+        Some(slice) => slice.to_vec(),
+        None => view.iter().copied().collect(),
+    };
+    diffipc::error::check_finite(name, &values).map_err(crate::convert::to_py_err)?;
+    Ok((values, cols))
+}
+
+/// Reads an (M, W) array of non-negative integer indices (int32, int64 or unsigned; any
+/// memory order). An empty sequence is M = 0. Floats are refused rather than truncated.
+pub fn indices<const W: usize>(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<[usize; W]>> {
+    let py = obj.py();
+    let numpy = py.import("numpy")?;
+    let array = numpy.call_method1("asarray", (obj,))?;
+    let size: usize = array.getattr("size")?.extract()?;
+    if size == 0 {
+        return Ok(Vec::new());
+    }
+    let kind: String = array.getattr("dtype")?.getattr("kind")?.extract()?;
+    if kind != "i" && kind != "u" {
+        return Err(PyValueError::new_err(format!("{name}: expected integer indices, got dtype kind '{kind}'")));
+    }
+    let array = array.call_method1("astype", ("int64",))?;
+    let array: numpy::PyReadonlyArrayDyn<'_, i64> = array.extract()?;
+    let shape = array.shape().to_vec();
+    if shape.len() != 2 || shape[1] != W {
+        return Err(PyValueError::new_err(format!("{name}: expected shape (n, {W}), got {shape:?}")));
+    }
+    let view = array.as_array();
+    let mut out = Vec::with_capacity(shape[0]);
+    for (row, values) in view.outer_iter().enumerate() {
+        let mut entry = [0usize; W];
+        for (col, &value) in values.iter().enumerate() {
+            entry[col] = usize::try_from(value).map_err(|_| {
+                PyValueError::new_err(format!("{name}: entry ({row}, {col}) is {value}; indices must be >= 0"))
+            })?;
+        }
+        out.push(entry);
+    }
+    Ok(out)
+}
+
+/// A flat row-major vector as an (N, d) numpy array.
+pub fn positions_to_numpy<'py>(py: Python<'py>, values: &[f64], dim: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    PyArray1::from_slice(py, values).reshape([values.len() / dim.max(1), dim])
+}
+
+/// Index rows as an (M, W) int64 numpy array.
+pub fn indices_to_numpy<'py, const W: usize>(py: Python<'py>, rows: &[[usize; W]]) -> PyResult<Bound<'py, PyArray2<i64>>> {
+    let flat: Vec<i64> = rows.iter().flatten().map(|&i| i as i64).collect();
+    PyArray1::from_vec(py, flat).reshape([rows.len(), W])
 }

@@ -7,6 +7,7 @@ mod convert;
 mod distance;
 mod enums;
 mod linalg;
+mod mesh;
 
 use pyo3::prelude::*;
 
@@ -16,5 +17,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     barrier::register(m)?;
     distance::register(m)?;
     linalg::register(m)?;
+    mesh::register(m)?;
     Ok(())
 }

@@ -1,0 +1,224 @@
+//! Collision meshes, edges of a triangle mesh, mesh files and the bounding-box diagonal.
+
+use diffipc::mesh::{self as core, Plane};
+use numpy::{PyArray1, PyArray2};
+use pyo3::prelude::*;
+use pyo3::types::PyTuple;
+
+use crate::arrays::{indices, indices_to_numpy, positions, positions_to_numpy};
+use crate::convert::IntoPy;
+
+/// A surface (or 2D curve) mesh on which collisions are computed: rest positions (|V| x dim,
+/// dim 2 or 3), edges (|E| x 2) and faces (|F| x 3, empty in 2D), with adjacency, vertex and
+/// edge areas, codimensional elements and planes (half-space obstacles).
+#[pyclass(module = "diffipc", frozen)]
+pub struct CollisionMesh {
+    pub(crate) inner: core::CollisionMesh,
+}
+
+#[pymethods]
+impl CollisionMesh {
+    #[new]
+    #[pyo3(signature = (rest_positions, edges = None, faces = None))]
+    fn new(
+        py: Python<'_>,
+        rest_positions: &Bound<'_, PyAny>,
+        edges: Option<&Bound<'_, PyAny>>,
+        faces: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let (rest, dim) = positions("rest_positions", rest_positions, &[2, 3])?;
+        let edges = edges.map(|e| indices::<2>("edges", e)).transpose()?.unwrap_or_default();
+        let faces = faces.map(|f| indices::<3>("faces", f)).transpose()?.unwrap_or_default();
+        let inner = py.detach(|| core::CollisionMesh::new(rest, dim, edges, faces)).py()?;
+        Ok(Self { inner })
+    }
+
+    /// A collision mesh of the surface of a full mesh: only the vertices its edges and faces
+    /// use are kept; `vertices(full_positions)` maps full-mesh positions onto it.
+    #[staticmethod]
+    #[pyo3(signature = (full_rest_positions, edges, faces))]
+    fn build_from_full_mesh(
+        py: Python<'_>,
+        full_rest_positions: &Bound<'_, PyAny>,
+        edges: &Bound<'_, PyAny>,
+        faces: &Bound<'_, PyAny>,
+    ) -> PyResult<Self> {
+        let (rest, dim) = positions("full_rest_positions", full_rest_positions, &[2, 3])?;
+        let edges = indices::<2>("edges", edges)?;
+        let faces = indices::<3>("faces", faces)?;
+        let inner = py.detach(|| core::CollisionMesh::from_full_mesh(&rest, dim, &edges, &faces)).py()?;
+        Ok(Self { inner })
+    }
+
+    /// The collision mesh of the boundary of a tetrahedral mesh (faces oriented outward).
+    #[staticmethod]
+    fn from_tetrahedra(py: Python<'_>, rest_positions: &Bound<'_, PyAny>, tetrahedra: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let (rest, _) = positions("rest_positions", rest_positions, &[3])?;
+        let tets = indices::<4>("tetrahedra", tetrahedra)?;
+        let inner = py.detach(|| core::CollisionMesh::from_tetrahedra(&rest, &tets)).py()?;
+        Ok(Self { inner })
+    }
+
+    /// Rest positions, |V| x dim.
+    #[getter]
+    fn rest_positions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        positions_to_numpy(py, self.inner.rest_positions(), self.inner.dim())
+    }
+
+    /// Edges, |E| x 2 vertex indices.
+    #[getter]
+    fn edges<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<i64>>> {
+        indices_to_numpy(py, self.inner.edges())
+    }
+
+    /// Faces, |F| x 3 vertex indices.
+    #[getter]
+    fn faces<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<i64>>> {
+        indices_to_numpy(py, self.inner.faces())
+    }
+
+    /// For each face, the indices of its three edges (corner j to corner j+1).
+    #[getter]
+    fn faces_to_edges<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<i64>>> {
+        indices_to_numpy(py, self.inner.faces_to_edges())
+    }
+
+    /// 2 or 3.
+    #[getter]
+    fn dim(&self) -> usize {
+        self.inner.dim()
+    }
+
+    /// Number of vertices of the collision mesh.
+    #[getter]
+    fn num_vertices(&self) -> usize {
+        self.inner.num_vertices()
+    }
+
+    /// Number of edges.
+    #[getter]
+    fn num_edges(&self) -> usize {
+        self.inner.num_edges()
+    }
+
+    /// Number of faces.
+    #[getter]
+    fn num_faces(&self) -> usize {
+        self.inner.num_faces()
+    }
+
+    /// Degrees of freedom, num_vertices * dim.
+    #[getter]
+    fn ndof(&self) -> usize {
+        self.inner.ndof()
+    }
+
+    /// Number of vertices of the full mesh it was built from.
+    #[getter]
+    fn full_num_vertices(&self) -> usize {
+        self.inner.full_num_vertices()
+    }
+
+    /// Per-vertex areas (IPC Toolkit's rule: a third of the incident face areas in 3D, half
+    /// the incident edge lengths for vertices on edges only, 1 for isolated vertices).
+    #[getter]
+    fn vertex_areas<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.inner.vertex_areas())
+    }
+
+    /// Per-edge areas (a third of the incident face areas, or the length of a free edge).
+    #[getter]
+    fn edge_areas<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.inner.edge_areas())
+    }
+
+    /// Vertices in no edge and no face.
+    #[getter]
+    fn codim_vertices<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
+        let v: Vec<i64> = self.inner.codim_vertices().iter().map(|&i| i as i64).collect();
+        PyArray1::from_vec(py, v)
+    }
+
+    /// Edges in no face.
+    #[getter]
+    fn codim_edges<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
+        let v: Vec<i64> = self.inner.codim_edges().iter().map(|&i| i as i64).collect();
+        PyArray1::from_vec(py, v)
+    }
+
+    /// The collision mesh's vertex positions from full-mesh positions.
+    fn vertices<'py>(&self, py: Python<'py>, full_positions: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let (full, _) = positions("full_positions", full_positions, &[self.inner.dim()])?;
+        let v = self.inner.vertices(&full).py()?;
+        positions_to_numpy(py, &v, self.inner.dim())
+    }
+
+    /// The collision mesh's displacements from full-mesh displacements.
+    fn map_displacements<'py>(&self, py: Python<'py>, full_displacements: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let (full, _) = positions("full_displacements", full_displacements, &[self.inner.dim()])?;
+        let v = self.inner.map_displacements(&full).py()?;
+        positions_to_numpy(py, &v, self.inner.dim())
+    }
+
+    /// A copy of this mesh with half-space obstacles: `planes` is a sequence of
+    /// (origin, normal) pairs, each normal nonzero (normalized here).
+    fn with_planes(&self, planes: Vec<(Vec<f64>, Vec<f64>)>) -> PyResult<Self> {
+        let planes = planes.iter().map(|(o, n)| Plane::new(o, n)).collect::<diffipc::Result<Vec<_>>>().py()?;
+        Ok(Self { inner: self.inner.clone().with_planes(planes).py()? })
+    }
+
+    /// Planes as a list of (origin, unit normal).
+    #[getter]
+    fn planes(&self) -> Vec<(Vec<f64>, Vec<f64>)> {
+        self.inner.planes().iter().map(|p| (p.origin().to_vec(), p.normal().to_vec())).collect()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "CollisionMesh(dim={}, num_vertices={}, num_edges={}, num_faces={}, planes={})",
+            self.inner.dim(),
+            self.inner.num_vertices(),
+            self.inner.num_edges(),
+            self.inner.num_faces(),
+            self.inner.planes().len()
+        )
+    }
+
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let py = slf.py();
+        let this = slf.get();
+        let args = (this.rest_positions(py)?, this.edges(py)?, this.faces(py)?).into_pyobject(py)?;
+        Ok((slf.get_type().into_any(), args))
+    }
+}
+
+/// The unique undirected edges of a triangle mesh, in IPC Toolkit's order.
+#[pyfunction]
+pub fn edges<'py>(py: Python<'py>, faces: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<i64>>> {
+    let faces = indices::<3>("faces", faces)?;
+    indices_to_numpy(py, &core::edges(&faces))
+}
+
+/// The length of the diagonal of the vertices' axis-aligned bounding box.
+#[pyfunction]
+pub fn world_bbox_diagonal_length(vertices: &Bound<'_, PyAny>) -> PyResult<f64> {
+    let (v, dim) = positions("vertices", vertices, &[2, 3])?;
+    core::world_bbox_diagonal_length(&v, dim).py()
+}
+
+/// Reads a triangle mesh from a PLY (ASCII or binary, either byte order) or OBJ file:
+/// returns (vertices |V| x 3, faces |F| x 3).
+#[pyfunction]
+pub fn read_mesh<'py>(py: Python<'py>, path: std::path::PathBuf) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<i64>>)> {
+    let mesh = py.detach(|| core::io::read_mesh(&path)).py()?;
+    Ok((positions_to_numpy(py, &mesh.vertices, 3)?, indices_to_numpy(py, &mesh.faces)?))
+}
+
+/// Registers this file's classes and functions.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<CollisionMesh>()?;
+    m.add_function(wrap_pyfunction!(edges, m)?)?;
+    m.add_function(wrap_pyfunction!(world_bbox_diagonal_length, m)?)?;
+    m.add_function(wrap_pyfunction!(read_mesh, m)?)?;
+    Ok(())
+}
