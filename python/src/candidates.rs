@@ -1,0 +1,224 @@
+//! Broad-phase methods and the candidate pairs they find.
+
+use diffipc::broad_phase as bp;
+use diffipc::candidates as core;
+use numpy::PyArray2;
+use pyo3::prelude::*;
+
+use crate::arrays::{indices_to_numpy, positions};
+use crate::convert::IntoPy;
+use crate::mesh::CollisionMesh;
+
+/// The broad-phase method: which pairs of inflated (swept) boxes overlap. Every method gives
+/// the same candidates; they differ in speed.
+#[pyclass(eq, eq_int, frozen, hash, from_py_object, name = "BroadPhaseMethod", module = "diffipc")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[allow(clippy::upper_case_acronyms)]
+pub enum BroadPhaseMethod {
+    /// Every pair, in parallel (the reference).
+    BRUTE_FORCE,
+    /// A uniform grid with sorted cells (the default).
+    HASH_GRID,
+    /// A hashed uniform grid queried box by box.
+    SPATIAL_HASH,
+    /// A bounding volume hierarchy over Morton-sorted boxes.
+    BVH,
+    /// Sort along the axis of largest variance and sweep.
+    SWEEP_AND_PRUNE,
+    /// Sort and sweep with the pair tests spread evenly over threads (Wang et al. 2021).
+    SWEEP_AND_TINIEST_QUEUE,
+}
+
+impl From<BroadPhaseMethod> for bp::BroadPhaseMethod {
+    fn from(value: BroadPhaseMethod) -> Self {
+        match value {
+            BroadPhaseMethod::BRUTE_FORCE => bp::BroadPhaseMethod::BruteForce,
+            BroadPhaseMethod::HASH_GRID => bp::BroadPhaseMethod::HashGrid,
+            BroadPhaseMethod::SPATIAL_HASH => bp::BroadPhaseMethod::SpatialHash,
+            BroadPhaseMethod::BVH => bp::BroadPhaseMethod::Bvh,
+            BroadPhaseMethod::SWEEP_AND_PRUNE => bp::BroadPhaseMethod::SweepAndPrune,
+            BroadPhaseMethod::SWEEP_AND_TINIEST_QUEUE => bp::BroadPhaseMethod::SweepAndTiniestQueue,
+        }
+    }
+}
+
+#[pymethods]
+impl BroadPhaseMethod {
+    /// Every method, for loops over them.
+    #[classattr]
+    #[pyo3(name = "ALL")]
+    fn all() -> Vec<BroadPhaseMethod> {
+        use BroadPhaseMethod::*;
+        vec![BRUTE_FORCE, HASH_GRID, SPATIAL_HASH, BVH, SWEEP_AND_PRUNE, SWEEP_AND_TINIEST_QUEUE]
+    }
+}
+
+/// The broad-phase method of a call: `broad_phase_method`, or IPC Toolkit 1.6's
+/// `broad_phase=` object (any object with a `broad_phase_method` attribute, e.g.
+/// `diffipc.HashGrid()`), or the default hash grid.
+pub fn method_of(broad_phase_method: Option<BroadPhaseMethod>, broad_phase: Option<&Bound<'_, PyAny>>) -> PyResult<bp::BroadPhaseMethod> {
+    if let Some(m) = broad_phase_method {
+        return Ok(m.into());
+    }
+    match broad_phase {
+        None => Ok(bp::BroadPhaseMethod::HashGrid),
+        Some(obj) if obj.is_none() => Ok(bp::BroadPhaseMethod::HashGrid),
+        Some(obj) => {
+            let method = obj.getattr("broad_phase_method").map_err(|_| {
+                pyo3::exceptions::PyTypeError::new_err("broad_phase: expected a BroadPhaseMethod or an object such as diffipc.HashGrid()")
+            })?;
+            Ok(method.extract::<BroadPhaseMethod>()?.into())
+        }
+    }
+}
+
+macro_rules! candidate_class {
+    ($name:ident, $core:ident, [$a:ident, $b:ident], $doc:literal) => {
+        #[doc = $doc]
+        #[pyclass(frozen, eq, hash, from_py_object, module = "diffipc")]
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        pub struct $name {
+            #[pyo3(get)]
+            $a: usize,
+            #[pyo3(get)]
+            $b: usize,
+        }
+
+        #[pymethods]
+        impl $name {
+            #[new]
+            fn new($a: usize, $b: usize) -> Self {
+                Self { $a, $b }
+            }
+
+            fn __repr__(&self) -> String {
+                format!(concat!(stringify!($name), "({}, {})"), self.$a, self.$b)
+            }
+
+            fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (usize, usize))> {
+                let this = slf.get();
+                Ok((slf.get_type().into_any(), (this.$a, this.$b)))
+            }
+        }
+
+        impl From<&core::$core> for $name {
+            fn from(c: &core::$core) -> Self {
+                Self { $a: c.$a, $b: c.$b }
+            }
+        }
+    };
+}
+
+candidate_class!(VertexVertexCandidate, VertexVertexCandidate, [vertex0_id, vertex1_id], "A candidate pair of vertices.");
+candidate_class!(EdgeVertexCandidate, EdgeVertexCandidate, [edge_id, vertex_id], "A candidate edge-vertex pair.");
+candidate_class!(EdgeEdgeCandidate, EdgeEdgeCandidate, [edge0_id, edge1_id], "A candidate pair of edges.");
+candidate_class!(FaceVertexCandidate, FaceVertexCandidate, [face_id, vertex_id], "A candidate face-vertex pair.");
+
+/// The candidate pairs of a collision mesh whose inflated (or swept) boxes overlap.
+#[pyclass(module = "diffipc")]
+#[derive(Default)]
+pub struct Candidates {
+    inner: core::Candidates,
+}
+
+#[pymethods]
+impl Candidates {
+    #[new]
+    fn new() -> Self {
+        Self::default()
+    }
+
+    /// Finds the candidates of `mesh` at `vertices_t0`, or swept from `vertices_t0` to
+    /// `vertices_t1`, with boxes inflated by `inflation_radius` (same units as positions).
+    #[pyo3(signature = (mesh, vertices_t0, vertices_t1 = None, inflation_radius = 0.0, broad_phase_method = None, broad_phase = None))]
+    fn build(
+        &mut self,
+        py: Python<'_>,
+        mesh: &CollisionMesh,
+        vertices_t0: &Bound<'_, PyAny>,
+        vertices_t1: Option<&Bound<'_, PyAny>>,
+        inflation_radius: f64,
+        broad_phase_method: Option<BroadPhaseMethod>,
+        broad_phase: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<()> {
+        let dim = mesh.inner.dim();
+        let (v0, _) = positions("vertices_t0", vertices_t0, &[dim])?;
+        let v1 = vertices_t1.map(|v| positions("vertices_t1", v, &[dim]).map(|p| p.0)).transpose()?;
+        let method = method_of(broad_phase_method, broad_phase)?;
+        let inner = py.detach(|| core::Candidates::build(&mesh.inner, &v0, v1.as_deref(), inflation_radius, method)).py()?;
+        self.inner = inner;
+        Ok(())
+    }
+
+    /// Removes every candidate.
+    fn clear(&mut self) {
+        self.inner.clear();
+    }
+
+    /// Whether there is no candidate.
+    fn empty(&self) -> bool {
+        self.inner.is_empty()
+    }
+
+    fn __len__(&self) -> usize {
+        self.inner.len()
+    }
+
+    /// Vertex-vertex candidates.
+    #[getter]
+    fn vv_candidates(&self) -> Vec<VertexVertexCandidate> {
+        self.inner.vv.iter().map(Into::into).collect()
+    }
+
+    /// Edge-vertex candidates.
+    #[getter]
+    fn ev_candidates(&self) -> Vec<EdgeVertexCandidate> {
+        self.inner.ev.iter().map(Into::into).collect()
+    }
+
+    /// Edge-edge candidates.
+    #[getter]
+    fn ee_candidates(&self) -> Vec<EdgeEdgeCandidate> {
+        self.inner.ee.iter().map(Into::into).collect()
+    }
+
+    /// Face-vertex candidates.
+    #[getter]
+    fn fv_candidates(&self) -> Vec<FaceVertexCandidate> {
+        self.inner.fv.iter().map(Into::into).collect()
+    }
+
+    /// The candidates of one type (`"vv"`, `"ev"`, `"ee"` or `"fv"`) as an (n, 2) int64 array
+    /// of element ids, in canonical (sorted) order; faster than the lists of objects.
+    fn to_array<'py>(&self, py: Python<'py>, kind: &str) -> PyResult<Bound<'py, PyArray2<i64>>> {
+        let pairs: Vec<[usize; 2]> = match kind {
+            "vv" => self.inner.vv.iter().map(|c| [c.vertex0_id, c.vertex1_id]).collect(),
+            "ev" => self.inner.ev.iter().map(|c| [c.edge_id, c.vertex_id]).collect(),
+            "ee" => self.inner.ee.iter().map(|c| [c.edge0_id, c.edge1_id]).collect(),
+            "fv" => self.inner.fv.iter().map(|c| [c.face_id, c.vertex_id]).collect(),
+            _ => return Err(pyo3::exceptions::PyValueError::new_err(format!("kind: expected 'vv', 'ev', 'ee' or 'fv', got {kind:?}"))),
+        };
+        indices_to_numpy(py, &pairs)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Candidates(vv={}, ev={}, ee={}, fv={})",
+            self.inner.vv.len(),
+            self.inner.ev.len(),
+            self.inner.ee.len(),
+            self.inner.fv.len()
+        )
+    }
+}
+
+/// Registers this file's classes.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<BroadPhaseMethod>()?;
+    m.add_class::<Candidates>()?;
+    m.add_class::<VertexVertexCandidate>()?;
+    m.add_class::<EdgeVertexCandidate>()?;
+    m.add_class::<EdgeEdgeCandidate>()?;
+    m.add_class::<FaceVertexCandidate>()?;
+    Ok(())
+}
