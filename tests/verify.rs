@@ -1,13 +1,28 @@
 use diffipc::scalar::{Energy, Handwritten, Scalar};
-use diffipc::verify::{CheckOptions, KernelReport, Report, Tolerances, builtin_report, finite_difference_steps};
+use diffipc::verify::{CheckOptions, KernelReport, Report, Sample, Tolerances, builtin_report, finite_difference_steps};
 use nalgebra::{SMatrix, SVector};
+
+/// 21 samples meet every (case, scale) pair of the 7-case stencil generators once; the test
+/// profile compiles this crate unoptimised, so more would take long.
+const SAMPLES: usize = 21;
 
 #[test]
 fn every_builtin_kernel_is_within_tolerance() {
-    let report = builtin_report(60, 7);
+    let report = builtin_report(SAMPLES, 7);
     let tolerances = Tolerances::default();
     assert!(report.within(&tolerances), "failing rows: {:?}\n{report}", report.failing(&tolerances));
-    assert!(report.rows.iter().all(|row| row.samples == 60 && row.handwritten_seconds_per_call.is_some()));
+    assert!(report.rows.iter().all(|row| row.samples == SAMPLES
+        && row.finite_difference_samples > 0
+        && row.handwritten_seconds_per_call.is_some()));
+    // A row per kernel and distance type: 2 point-point, 2 point-line, 8 point-edge,
+    // 2 point-plane, 8 point-triangle, line-line, 10 edge-edge, cross norm, 2 mollifiers,
+    // 5 barriers.
+    let names: Vec<&str> = report.rows.iter().map(|row| row.name.as_str()).collect();
+    let unique: std::collections::HashSet<&str> = names.iter().copied().collect();
+    assert_eq!((unique.len(), names.len()), (41, 41), "{names:?}");
+    for name in ["point-triangle distance (P_E1)", "edge-edge distance (EA_EB0)", "point-edge distance 2D (AUTO)", "mollifier"] {
+        assert!(names.contains(&name), "{name} missing from {names:?}");
+    }
 }
 
 /// x0² x1 with a gradient that forgets a factor 2.
@@ -67,6 +82,23 @@ fn a_wrong_or_nan_kernel_is_a_failing_row() {
     assert!(autodiff_only.within(&Tolerances::default()));
     let table = report.to_string();
     assert!(table.contains("wrong gradient") && table.contains("autodiff only"), "{table}");
+}
+
+#[test]
+fn a_sample_without_finite_differences_is_still_checked_against_autodiff() {
+    let x = SVector::<f64, 2>::new(0.5, 2.0);
+    let no_differences = Sample { autodiff_vs_finite_difference: None, ..Sample::new(x, CheckOptions::default()) };
+    let wrong = KernelReport::handwritten_at("wrong gradient", &WrongGradient, &[Sample::new(x, CheckOptions::default()), no_differences]);
+    assert_eq!((wrong.samples, wrong.finite_difference_samples), (2, 1));
+    assert!(!wrong.within(&Tolerances::default()));
+    // A row that compares autodiff with differences nowhere has not checked autodiff.
+    let unchecked = KernelReport::handwritten_at("no differences", &NanHessian, &[Sample {
+        autodiff_vs_finite_difference: None,
+        ..Sample::new(SVector::<f64, 1>::new(1.0), CheckOptions::default())
+    }]);
+    assert_eq!(unchecked.finite_difference_samples, 0);
+    assert!(!unchecked.within(&Tolerances::default()));
+    assert!(Report { rows: vec![unchecked] }.to_string().contains("no differences"));
 }
 
 #[test]

@@ -5,8 +5,9 @@
 //! compares everything at one point; the errors are relative in the infinity norm with an
 //! absolute floor the caller scales to the input (see [`relative_error`]).
 //!
-//! [`KernelReport`] runs the check over a set of samples ([`samples`] generates hard ones)
-//! and times both derivative paths; a [`Report`] collects the rows of many kernels into a
+//! [`KernelReport`] runs the check over a set of [`Sample`]s ([`samples`] generates hard ones,
+//! each with the floors that suit it and finite differences off where they cannot be
+//! trusted) and times both derivative paths; a [`Report`] collects the rows of many kernels into a
 //! table with a pass/fail verdict against [`Tolerances`]. [`builtin_report`] is the report of
 //! every kernel of the crate (`cargo run --release --example verify_derivatives`).
 
@@ -23,6 +24,7 @@ pub use catalogue::builtin_report;
 pub use finite_difference::{finite_difference_gradient, finite_difference_hessian};
 pub use kernel_report::KernelReport;
 pub use report::Report;
+pub use samples::Sample;
 pub use tolerances::Tolerances;
 
 use nalgebra::{SMatrix, SVector};

@@ -2,7 +2,7 @@ use std::fmt;
 
 use nalgebra::SVector;
 
-use super::{CheckOptions, KernelReport, Tolerances};
+use super::{CheckOptions, KernelReport, Sample, Tolerances};
 use crate::scalar::{Energy, Handwritten};
 
 /// The derivative checks of many kernels, one [`KernelReport`] row each, printable as a table.
@@ -27,6 +27,25 @@ impl Report {
         options: &CheckOptions,
     ) -> &mut Self {
         self.rows.push(KernelReport::handwritten(name, energy, samples, options));
+        self
+    }
+
+    /// Check a kernel with handwritten derivatives at `samples`, each with its own options,
+    /// and add its row (see [`KernelReport::handwritten_at`]).
+    pub fn add_handwritten_at<E: Handwritten<N> + ?Sized, const N: usize>(
+        &mut self,
+        name: &str,
+        energy: &E,
+        samples: &[Sample<N>],
+    ) -> &mut Self {
+        self.rows.push(KernelReport::handwritten_at(name, energy, samples));
+        self
+    }
+
+    /// Check a kernel whose parameter each sample sets, one energy per sample, and add its
+    /// row (see [`KernelReport::handwritten_each`]).
+    pub fn add_handwritten_each<E: Handwritten<N>, const N: usize>(&mut self, name: &str, samples: &[(E, Sample<N>)]) -> &mut Self {
+        self.rows.push(KernelReport::handwritten_each(name, samples));
         self
     }
 
@@ -68,13 +87,13 @@ impl fmt::Display for Report {
         let width = self.rows.iter().map(|row| row.name.len()).chain([6]).max().unwrap_or(6);
         writeln!(
             f,
-            "{:<width$}  {:>7}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}  {:>7}",
-            "kernel", "samples", "grad hw", "hess hw", "ad vs fd", "hw ns", "ad ns", "ad/hw"
+            "{:<width$}  {:>7}  {:>7}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}  {:>7}",
+            "kernel", "samples", "fd at", "grad hw", "hess hw", "ad vs fd", "hw ns", "ad ns", "ad/hw"
         )?;
         writeln!(
             f,
-            "{:<width$}  {:>7}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}  {:>7}",
-            "", "", "vs ad", "vs ad", "", "grad+hess", "grad+hess", "speed"
+            "{:<width$}  {:>7}  {:>7}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}  {:>7}",
+            "", "", "", "vs ad", "vs ad", "", "grad+hess", "grad+hess", "speed"
         )?;
         for row in &self.rows {
             let speedup = row
@@ -82,12 +101,13 @@ impl fmt::Display for Report {
                 .map_or_else(|| "-".to_owned(), |hw| format!("{:.1}x", row.autodiff_seconds_per_call / hw));
             writeln!(
                 f,
-                "{:<width$}  {:>7}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}  {:>7}",
+                "{:<width$}  {:>7}  {:>7}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}  {:>7}",
                 row.name,
                 row.samples,
+                row.finite_difference_samples,
                 error_cell(row.worst_gradient_handwritten_vs_autodiff),
                 error_cell(row.worst_hessian_handwritten_vs_autodiff),
-                error_cell(Some(row.worst_autodiff_vs_finite_difference)),
+                error_cell((row.finite_difference_samples > 0).then_some(row.worst_autodiff_vs_finite_difference)),
                 nanoseconds_cell(row.handwritten_seconds_per_call),
                 nanoseconds_cell(Some(row.autodiff_seconds_per_call)),
                 speedup,

@@ -1,11 +1,3 @@
-//! Deterministic generators of sample inputs for derivative checks and benchmarks.
-//!
-//! The inputs that break kernels are the near-degenerate ones, so each generator mixes
-//! uniform samples with samples placed on purpose near the kernel's singular or switching
-//! points. Everything is seeded: a failing row of a report reproduces.
-
-use nalgebra::SVector;
-
 /// A small deterministic random number generator (SplitMix64) for sample inputs.
 #[derive(Clone, Debug)]
 pub struct SampleRng {
@@ -41,20 +33,19 @@ impl SampleRng {
     pub fn log_uniform(&mut self, low_exponent: f64, high_exponent: f64) -> f64 {
         10f64.powf(self.uniform(low_exponent, high_exponent))
     }
-}
 
-/// `count` distances `d` in $(0, \hat d)$ for a barrier with activation distance `dhat`:
-/// a third spread over decades near 0 ($10^{-8} \hat d$ to $10^{-2} \hat d$), a third just
-/// below $\hat d$ (gaps $10^{-5} \hat d$ to $10^{-2} \hat d$), and a third uniform.
-pub fn barrier_distance_samples(dhat: f64, count: usize, rng: &mut SampleRng) -> Vec<SVector<f64, 1>> {
-    (0..count)
-        .map(|i| {
-            let d = match i % 3 {
-                0 => dhat * rng.log_uniform(-8.0, -2.0),
-                1 => dhat * (1.0 - rng.log_uniform(-5.0, -2.0)),
-                _ => dhat * rng.uniform(0.01, 0.99),
-            };
-            SVector::<f64, 1>::new(d)
-        })
-        .collect()
+    /// Uniform in `0..count` (`count` > 0).
+    pub fn index(&mut self, count: usize) -> usize {
+        ((self.unit() * count as f64) as usize).min(count - 1)
+    }
+
+    /// -1 or 1 with equal probability.
+    pub fn sign(&mut self) -> f64 {
+        if self.next_u64() & 1 == 0 { -1.0 } else { 1.0 }
+    }
+
+    /// A vector with coordinates uniform in `[-1, 1)`.
+    pub fn vector<const DIM: usize>(&mut self) -> nalgebra::SVector<f64, DIM> {
+        nalgebra::SVector::from_fn(|_, _| self.uniform(-1.0, 1.0))
+    }
 }
