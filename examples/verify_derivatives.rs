@@ -4,7 +4,9 @@
 //!
 //! Each row checks a kernel at generated hard inputs: handwritten gradient and Hessian vs
 //! autodiff (relative, tolerance 1e-8), autodiff vs central differences (tolerance 1e-5),
-//! and the time per call of both paths. Kernels are registered in
+//! and the time per call of both paths. `fd at` counts the samples compared with finite
+//! differences: the others (a feature far below the step, an `AUTO` type changing within it)
+//! are checked handwritten vs autodiff only. Kernels are registered in
 //! `diffipc::verify::builtin_report`, one line each.
 
 use std::process::ExitCode;
