@@ -168,12 +168,40 @@ pub fn edge_edge_sample(stencil: &Stencil<12>, dtype: EdgeEdgeDistanceType) -> O
         return None;
     }
     let resolved = if dtype == EdgeEdgeDistanceType::AUTO { edge_pair_distance_type(&stencil.x) } else { dtype };
+    let handwritten_vs_autodiff = if resolved == EdgeEdgeDistanceType::EA_EB {
+        line_line_conditioned(stencil, edge_pair_handwritten(stencil))
+    } else {
+        edge_pair_handwritten(stencil)
+    };
     let sample = Sample {
         x: stencil.x,
-        handwritten_vs_autodiff: edge_pair_handwritten(stencil),
+        handwritten_vs_autodiff,
         autodiff_vs_finite_difference: edge_pair_finite_difference(stencil, feature(resolved, stencil)),
     };
     Some(if dtype == EdgeEdgeDistanceType::AUTO { with_stable_type(sample, edge_pair_distance_type) } else { sample })
+}
+
+/// Widens the floors of the line-line formula to its conditioning.
+///
+/// With $n = u \times v$ of relative rounding error $\epsilon / \sin\theta$, any two f64
+/// evaluations of $(n \cdot w)^2 / |n|^2$ and its derivatives agree only to about
+/// $8 \epsilon / \sin\theta$ relative (1.4e-8 at the parallel cut-off
+/// $\sin^2\theta = 2.5 \times 10^{-16}$). The floors are raised so that the relative error
+/// allowed is $\max(10^{-8}, 8 \epsilon / \sin\theta)$ of the derivative's size, and no less.
+fn line_line_conditioned(stencil: &Stencil<12>, options: CheckOptions) -> CheckOptions {
+    let sin_theta = edge_pair_sin_squared(&stencil.x).sqrt();
+    let widen = (8.0 * f64::EPSILON / sin_theta / 1e-8).max(1.0);
+    if widen == 1.0 {
+        return options;
+    }
+    let [ea0, ea1, eb0, eb1] = vertices(&stencil.x);
+    let gradient = crate::distance::line_line_distance_gradient(&ea0, &ea1, &eb0, &eb1).amax();
+    let hessian = crate::distance::line_line_distance_hessian(&ea0, &ea1, &eb0, &eb1).amax();
+    CheckOptions {
+        gradient_floor: options.gradient_floor.max(gradient * widen),
+        hessian_floor: options.hessian_floor.max(hessian * widen),
+        ..options
+    }
 }
 
 /// `count` samples of the edge-edge distance of type `dtype` at edge pairs cycling through
