@@ -6,6 +6,8 @@
 //! handwritten f64 kernel gives the fast path. [`verify`] holds the two together.
 #![warn(missing_docs)]
 
+pub mod broad_phase;
+pub mod candidates;
 pub mod error;
 pub mod scalar;
 pub mod verify;

@@ -1,0 +1,82 @@
+//! Gathering the pairs found by parallel tasks into one vector.
+
+use rayon::prelude::*;
+
+use super::Aabb;
+
+/// Runs `task(t, &mut state, &mut out)` for every `t < num_tasks` in parallel and
+/// concatenates the outputs.
+///
+/// Each rayon job owns one scratch `state` from `init` and one growing output vector (not one
+/// per task or per pair); the parts are joined once at the end with the exact total capacity.
+pub(crate) fn collect_pairs_with<S, I, T>(
+    num_tasks: usize,
+    min_tasks_per_job: usize,
+    init: I,
+    task: T,
+) -> Vec<[usize; 2]>
+where
+    S: Send,
+    I: Fn() -> S + Sync,
+    T: Fn(usize, &mut S, &mut Vec<[usize; 2]>) + Sync,
+{
+    let parts: std::collections::LinkedList<Vec<[usize; 2]>> = (0..num_tasks)
+        .into_par_iter()
+        .with_min_len(min_tasks_per_job.max(1))
+        .fold(
+            || (init(), Vec::new()),
+            |(mut state, mut out), t| {
+                task(t, &mut state, &mut out);
+                (state, out)
+            },
+        )
+        .map(|(_, out)| out)
+        .collect();
+    let total = parts.iter().map(Vec::len).sum();
+    let mut pairs = Vec::with_capacity(total);
+    for part in parts {
+        pairs.extend_from_slice(&part);
+    }
+    pairs
+}
+
+/// [`collect_pairs_with`] for tasks that need no scratch state.
+pub(crate) fn collect_pairs<T>(num_tasks: usize, min_tasks_per_job: usize, task: T) -> Vec<[usize; 2]>
+where
+    T: Fn(usize, &mut Vec<[usize; 2]>) + Sync,
+{
+    collect_pairs_with(num_tasks, min_tasks_per_job, || (), |t, _, out| task(t, out))
+}
+
+/// The two boxes' overlap test on every axis but `skip_axis` (already known to overlap).
+#[inline]
+pub(crate) fn overlaps_except<const DIM: usize>(a: &Aabb<DIM>, b: &Aabb<DIM>, skip_axis: usize) -> bool {
+    (0..DIM).all(|axis| axis == skip_axis || (a.min[axis] <= b.max[axis] && b.min[axis] <= a.max[axis]))
+}
+
+/// The two sides of a query as one indexable set: ids below `first.len()` are the first set's,
+/// the rest the second's shifted by `first.len()` (for `Within` the second side is empty).
+#[derive(Clone, Copy)]
+pub(crate) struct JoinedBoxes<'a, const DIM: usize> {
+    pub first: &'a [Aabb<DIM>],
+    pub second: &'a [Aabb<DIM>],
+}
+
+impl<'a, const DIM: usize> JoinedBoxes<'a, DIM> {
+    pub fn new(pairs: super::BoxPairs<'a, DIM>) -> Self {
+        match pairs {
+            super::BoxPairs::Within(boxes) => Self { first: boxes, second: &[] },
+            super::BoxPairs::Between(first, second) => Self { first, second },
+        }
+    }
+
+    #[inline]
+    pub fn len(&self) -> usize {
+        self.first.len() + self.second.len()
+    }
+
+    #[inline]
+    pub fn get(&self, id: usize) -> &'a Aabb<DIM> {
+        if id < self.first.len() { &self.first[id] } else { &self.second[id - self.first.len()] }
+    }
+}

@@ -1,0 +1,67 @@
+//! Spatial hash: the second set's boxes are entered in a hash table keyed by grid cell, and
+//! each box of the first set looks up the cells it touches.
+
+use rayon::prelude::*;
+
+use super::grid::Grid;
+use super::pairs::{JoinedBoxes, collect_pairs};
+use super::{BoxPairs, BroadPhase};
+
+/// A hashed uniform grid (same cells as [`super::HashGrid`]), queried box by box.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct SpatialHash;
+
+/// Fibonacci hashing of a cell number into `bits` bits.
+#[inline]
+fn bucket(key: u64, bits: u32) -> usize {
+    (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> (64 - bits)) as usize
+}
+
+impl BroadPhase for SpatialHash {
+    fn overlapping_pairs<const DIM: usize, F>(&self, pairs: BoxPairs<'_, DIM>, keep: &F) -> Vec<[usize; 2]>
+    where
+        F: Fn(usize, usize) -> bool + Sync,
+    {
+        let (queries, targets, within) = match pairs {
+            BoxPairs::Within(boxes) => (boxes, boxes, true),
+            BoxPairs::Between(first, second) => (first, second, false),
+        };
+        let grid = Grid::fit(JoinedBoxes::new(pairs));
+        let mut entries: Vec<(u64, usize)> = targets
+            .par_iter()
+            .enumerate()
+            .with_min_len(256)
+            .fold(Vec::new, |mut entries, (id, aabb)| {
+                grid.for_each_cell(aabb, |key| entries.push((key, id)));
+                entries
+            })
+            .flatten_iter()
+            .collect();
+        // About two buckets per entry keeps chains short.
+        let bits = (2 * entries.len()).next_power_of_two().trailing_zeros().clamp(1, 63);
+        entries.par_sort_unstable_by_key(|&(key, id)| (bucket(key, bits), key, id));
+        let mut bucket_starts = vec![0_usize; (1 << bits) + 1];
+        for &(key, _) in &entries {
+            bucket_starts[bucket(key, bits) + 1] += 1;
+        }
+        for b in 1..bucket_starts.len() {
+            bucket_starts[b] += bucket_starts[b - 1];
+        }
+        collect_pairs(queries.len(), 64, |i, out| {
+            let query = &queries[i];
+            grid.for_each_cell(query, |key| {
+                let b = bucket(key, bits);
+                for &(entry_key, j) in &entries[bucket_starts[b]..bucket_starts[b + 1]] {
+                    // Other cells hashed to this bucket are skipped by their key.
+                    if entry_key != key || (within && j <= i) {
+                        continue;
+                    }
+                    let target = &targets[j];
+                    if query.overlaps(target) && grid.reference_key(query, target) == key && keep(i, j) {
+                        out.push([i, j]);
+                    }
+                }
+            });
+        })
+    }
+}

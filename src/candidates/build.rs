@@ -1,0 +1,188 @@
+//! Building the candidate lists from vertex positions and the element lists.
+
+use rayon::prelude::*;
+
+use super::{
+    Candidates, EdgeEdgeCandidate, EdgeVertexCandidate, FaceVertexCandidate, VertexVertexCandidate,
+    codimensional_edges, codimensional_vertices,
+};
+use crate::broad_phase::{
+    Aabb, BoxPairs, BroadPhase, BroadPhaseMethod, check_element_indices, edge_boxes, face_boxes, vertex_boxes,
+};
+use crate::error::{Error, Result};
+
+/// The boxes of a mesh's vertices, edges and faces and the topology the candidates need.
+pub(crate) struct MeshBoxes<'a, const DIM: usize> {
+    pub vertex_boxes: &'a [Aabb<DIM>],
+    pub edge_boxes: &'a [Aabb<DIM>],
+    pub face_boxes: &'a [Aabb<DIM>],
+    pub edges: &'a [[usize; 2]],
+    pub faces: &'a [[usize; 3]],
+    /// Vertices on no edge and no face, ascending.
+    pub codimensional_vertices: &'a [usize],
+    /// Edges on no face, ascending (used in 3D only).
+    pub codimensional_edges: &'a [usize],
+}
+
+/// The boxes of the listed elements, in list order.
+fn gather<const DIM: usize>(boxes: &[Aabb<DIM>], ids: &[usize]) -> Vec<Aabb<DIM>> {
+    ids.par_iter().map(|&id| boxes[id]).collect()
+}
+
+/// Fills the lists IPC Toolkit fills: in 2D edge-vertex (all edges, all vertices) and
+/// vertex-vertex between codimensional vertices; in 3D edge-edge (all edges), face-vertex
+/// (all faces, all vertices), edge-vertex between codimensional edges and codimensional
+/// vertices, and vertex-vertex between codimensional vertices.
+///
+/// Elements sharing a vertex never pair; a pair is kept only if `can_collide` holds for at
+/// least one (vertex of one, vertex of the other) combination, as in IPC Toolkit.
+pub(crate) fn detect_candidates<const DIM: usize, B, C>(mesh: &MeshBoxes<'_, DIM>, method: &B, can_collide: &C) -> Candidates
+where
+    B: BroadPhase,
+    C: Fn(usize, usize) -> bool + Sync,
+{
+    let (edges, faces) = (mesh.edges, mesh.faces);
+    let mut candidates = Candidates::new();
+
+    let codim_vertices = mesh.codimensional_vertices;
+    if codim_vertices.len() > 1 {
+        let boxes = gather(mesh.vertex_boxes, codim_vertices);
+        candidates.vv = method
+            .overlapping_pairs(BoxPairs::Within(&boxes), &|p, q| can_collide(codim_vertices[p], codim_vertices[q]))
+            .into_iter()
+            .map(|[p, q]| VertexVertexCandidate { vertex0_id: codim_vertices[p], vertex1_id: codim_vertices[q] })
+            .collect();
+    }
+
+    let edge_vertex_keep = |edge_id: usize, vertex_id: usize| {
+        let [a, b] = edges[edge_id];
+        vertex_id != a && vertex_id != b && (can_collide(vertex_id, a) || can_collide(vertex_id, b))
+    };
+    if DIM == 2 {
+        candidates.ev = method
+            .overlapping_pairs(BoxPairs::Between(mesh.edge_boxes, mesh.vertex_boxes), &edge_vertex_keep)
+            .into_iter()
+            .map(|[edge_id, vertex_id]| EdgeVertexCandidate { edge_id, vertex_id })
+            .collect();
+    } else {
+        let codim_edges = mesh.codimensional_edges;
+        if !codim_edges.is_empty() && !codim_vertices.is_empty() {
+            let edge_boxes = gather(mesh.edge_boxes, codim_edges);
+            let vertex_boxes = gather(mesh.vertex_boxes, codim_vertices);
+            candidates.ev = method
+                .overlapping_pairs(BoxPairs::Between(&edge_boxes, &vertex_boxes), &|p, q| {
+                    edge_vertex_keep(codim_edges[p], codim_vertices[q])
+                })
+                .into_iter()
+                .map(|[p, q]| EdgeVertexCandidate { edge_id: codim_edges[p], vertex_id: codim_vertices[q] })
+                .collect();
+        }
+
+        candidates.ee = method
+            .overlapping_pairs(BoxPairs::Within(mesh.edge_boxes), &|i, j| {
+                let ([a0, a1], [b0, b1]) = (edges[i], edges[j]);
+                a0 != b0
+                    && a0 != b1
+                    && a1 != b0
+                    && a1 != b1
+                    && (can_collide(a0, b0) || can_collide(a0, b1) || can_collide(a1, b0) || can_collide(a1, b1))
+            })
+            .into_iter()
+            .map(|[edge0_id, edge1_id]| EdgeEdgeCandidate { edge0_id, edge1_id })
+            .collect();
+
+        candidates.fv = method
+            .overlapping_pairs(BoxPairs::Between(mesh.face_boxes, mesh.vertex_boxes), &|face_id, vertex_id| {
+                let face: [usize; 3] = faces[face_id];
+                !face.contains(&vertex_id) && face.iter().any(|&f| can_collide(vertex_id, f))
+            })
+            .into_iter()
+            .map(|[face_id, vertex_id]| FaceVertexCandidate { face_id, vertex_id })
+            .collect();
+    }
+    candidates.sort();
+    candidates
+}
+
+fn build<const DIM: usize, C>(
+    vertices_t0: &[f64],
+    vertices_t1: Option<&[f64]>,
+    edges: &[[usize; 2]],
+    faces: &[[usize; 3]],
+    inflation_radius: f64,
+    method: BroadPhaseMethod,
+    can_collide: &C,
+) -> Result<Candidates>
+where
+    C: Fn(usize, usize) -> bool + Sync,
+{
+    let vertex_boxes = vertex_boxes::<DIM>(vertices_t0, vertices_t1, inflation_radius)?;
+    let num_vertices = vertex_boxes.len();
+    let edge_boxes = edge_boxes(&vertex_boxes, edges)?;
+    let (face_boxes, codim_edges) = if DIM == 3 {
+        (face_boxes(&vertex_boxes, faces)?, codimensional_edges(num_vertices, edges, faces))
+    } else {
+        // 2D collisions involve edges and vertices only; faces are checked, not boxed.
+        check_element_indices("faces", faces, num_vertices)?;
+        (Vec::new(), Vec::new())
+    };
+    let codim_vertices = codimensional_vertices(num_vertices, edges, faces);
+    let mesh = MeshBoxes {
+        vertex_boxes: &vertex_boxes,
+        edge_boxes: &edge_boxes,
+        face_boxes: &face_boxes,
+        edges,
+        faces,
+        codimensional_vertices: &codim_vertices,
+        codimensional_edges: &codim_edges,
+    };
+    Ok(detect_candidates(&mesh, &method, can_collide))
+}
+
+impl Candidates {
+    /// The candidates of a mesh given as arrays: static at `vertices_t0`, or swept from
+    /// `vertices_t0` to `vertices_t1` when that is given (every box then holds the element at
+    /// both times), each box inflated by `inflation_radius` on every side.
+    ///
+    /// `vertices_t0`/`vertices_t1` are flat row-major (x0, y0, [z0,] x1, ...) with `dim` in
+    /// {2, 3}; `edges` and `faces` index vertices. Which lists are filled, and what never
+    /// pairs, is as in IPC Toolkit's `Candidates.build` (see the field docs of
+    /// [`Candidates`]); every method gives the same, sorted, lists.
+    pub fn build_from_arrays(
+        vertices_t0: &[f64],
+        vertices_t1: Option<&[f64]>,
+        dim: usize,
+        edges: &[[usize; 2]],
+        faces: &[[usize; 3]],
+        inflation_radius: f64,
+        method: BroadPhaseMethod,
+    ) -> Result<Self> {
+        Self::build_from_arrays_with_filter(vertices_t0, vertices_t1, dim, edges, faces, inflation_radius, method, &|_, _| {
+            true
+        })
+    }
+
+    /// [`Candidates::build_from_arrays`] keeping only pairs of elements with at least one
+    /// vertex `i` of one and `j` of the other for which `can_collide(i, j)` holds (IPC
+    /// Toolkit's `CollisionMesh.can_collide`).
+    #[allow(clippy::too_many_arguments)]
+    pub fn build_from_arrays_with_filter<C>(
+        vertices_t0: &[f64],
+        vertices_t1: Option<&[f64]>,
+        dim: usize,
+        edges: &[[usize; 2]],
+        faces: &[[usize; 3]],
+        inflation_radius: f64,
+        method: BroadPhaseMethod,
+        can_collide: &C,
+    ) -> Result<Self>
+    where
+        C: Fn(usize, usize) -> bool + Sync,
+    {
+        match dim {
+            2 => build::<2, C>(vertices_t0, vertices_t1, edges, faces, inflation_radius, method, can_collide),
+            3 => build::<3, C>(vertices_t0, vertices_t1, edges, faces, inflation_radius, method, can_collide),
+            _ => Err(Error::OutOfRange { name: "dim".to_owned(), reason: format!("must be 2 or 3, got {dim}") }),
+        }
+    }
+}
