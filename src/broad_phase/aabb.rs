@@ -37,9 +37,10 @@ impl<const DIM: usize> Aabb<DIM> {
     /// The box grown by `radius` on every side, rounded outwards.
     ///
     /// `min - radius` and `max + radius` are each rounded to nearest, which can land up to
-    /// half an ulp inside the exact value; stepping one more ulp outwards (`next_down` on the
-    /// minimum, `next_up` on the maximum) makes the stored box contain the exact inflated box,
-    /// so two elements whose exact inflated boxes touch are never reported apart.
+    /// half an ulp inside the exact value; one more ulp outwards (`next_down` on the minimum,
+    /// `next_up` on the maximum) makes the stored box contain the exact inflated box. (Rounding
+    /// is monotone, so boxes touching in exact arithmetic would still compare as touching; the
+    /// extra ulp is a margin for narrow phases whose rounded distances come out a little short.)
     pub fn inflated(&self, radius: f64) -> Self {
         let mut result = *self;
         for axis in 0..DIM {
