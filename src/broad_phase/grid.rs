@@ -5,6 +5,9 @@ use rayon::prelude::*;
 use super::Aabb;
 use super::pairs::JoinedBoxes;
 
+/// Cell side over the mean largest side of the boxes (tuned on folded cloth meshes).
+const CELL_SIZE_FACTOR: f64 = 1.0;
+
 /// A uniform grid of cubic cells covering a set of boxes; cells are numbered linearly.
 pub(crate) struct Grid<const DIM: usize> {
     origin: [f64; DIM],
@@ -15,10 +18,10 @@ pub(crate) struct Grid<const DIM: usize> {
 impl<const DIM: usize> Grid<DIM> {
     /// A grid over `boxes` whose cell size is the mean over boxes of their largest side.
     ///
-    /// The cell size is kept above 2^(-60/DIM) of the domain so linear cell numbers fit in
-    /// 64 bits, and doubled while boxes would cover more than 32 cells each on average, so
-    /// a few huge boxes among tiny ones cannot exhaust memory.
-    pub fn fit(boxes: JoinedBoxes<'_, DIM>) -> Self {
+    /// The cell size is doubled until linear cell numbers fit in `key_bits` bits, and while
+    /// boxes would cover more than 32 cells each on average, so a few huge boxes among tiny
+    /// ones cannot exhaust memory.
+    pub fn fit(boxes: JoinedBoxes<'_, DIM>, key_bits: u32) -> Self {
         let num_boxes = boxes.len();
         let all = || boxes.first.par_iter().chain(boxes.second.par_iter());
         let domain = all().copied().reduce_with(|a, b| a.union(&b)).unwrap_or(Aabb::from_point([0.0; DIM]));
@@ -26,17 +29,21 @@ impl<const DIM: usize> Grid<DIM> {
         let largest_side = extent.iter().copied().fold(0.0_f64, f64::max);
         let mean_side =
             all().map(|aabb| aabb.extent().iter().copied().fold(0.0_f64, f64::max)).sum::<f64>() / num_boxes.max(1) as f64;
-        let smallest_allowed = largest_side / 2.0_f64.powi(60 / DIM as i32);
-        let mut cell_size = mean_side.max(smallest_allowed);
+        let mut cell_size = CELL_SIZE_FACTOR * mean_side;
         if !(cell_size > 0.0 && cell_size.is_finite()) {
             cell_size = if largest_side > 0.0 && largest_side.is_finite() { largest_side } else { 1.0 };
         }
         let budget = 32 * num_boxes as u64 + 1024;
         loop {
             let grid = Self::with_cell_size(domain.min, extent, cell_size);
-            let cells: u64 = all().map(|aabb| grid.cell_count(aabb)).reduce(|| 0, u64::saturating_add);
-            if cells <= budget || grid.dims.iter().all(|&d| d == 1) {
-                return grid;
+            let fits = grid.dims.iter().try_fold(1_u64, |total, &d| total.checked_mul(d)).is_some_and(|total| {
+                key_bits >= 64 || total <= 1 << key_bits
+            });
+            if fits {
+                let cells: u64 = all().map(|aabb| grid.cell_count(aabb)).reduce(|| 0, u64::saturating_add);
+                if cells <= budget || grid.dims.iter().all(|&d| d == 1) {
+                    return grid;
+                }
             }
             cell_size *= 2.0;
         }

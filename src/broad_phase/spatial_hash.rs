@@ -26,8 +26,8 @@ impl BroadPhase for SpatialHash {
             BoxPairs::Within(boxes) => (boxes, boxes, true),
             BoxPairs::Between(first, second) => (first, second, false),
         };
-        let grid = Grid::fit(JoinedBoxes::new(pairs));
-        let mut entries: Vec<(u64, usize)> = targets
+        let grid = Grid::fit(JoinedBoxes::new(pairs), 64);
+        let cell_entries: Vec<(u64, usize)> = targets
             .par_iter()
             .enumerate()
             .with_min_len(256)
@@ -37,15 +37,21 @@ impl BroadPhase for SpatialHash {
             })
             .flatten_iter()
             .collect();
-        // About two buckets per entry keeps chains short.
-        let bits = (2 * entries.len()).next_power_of_two().trailing_zeros().clamp(1, 63);
-        entries.par_sort_unstable_by_key(|&(key, id)| (bucket(key, bits), key, id));
+        // About two buckets per entry keeps chains short; a counting sort fills the table.
+        let bits = (2 * cell_entries.len()).next_power_of_two().trailing_zeros().clamp(1, 63);
         let mut bucket_starts = vec![0_usize; (1 << bits) + 1];
-        for &(key, _) in &entries {
+        for &(key, _) in &cell_entries {
             bucket_starts[bucket(key, bits) + 1] += 1;
         }
         for b in 1..bucket_starts.len() {
             bucket_starts[b] += bucket_starts[b - 1];
+        }
+        let mut cursor = bucket_starts.clone();
+        let mut entries = vec![(0_u64, 0_usize); cell_entries.len()];
+        for &(key, id) in &cell_entries {
+            let slot = &mut cursor[bucket(key, bits)];
+            entries[*slot] = (key, id);
+            *slot += 1;
         }
         collect_pairs(queries.len(), 64, |i, out| {
             let query = &queries[i];
