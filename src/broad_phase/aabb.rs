@@ -21,7 +21,10 @@ impl<const DIM: usize> Aabb<DIM> {
 
     /// The degenerate box holding the single point `point`.
     pub fn from_point(point: [f64; DIM]) -> Self {
-        Self { min: point, max: point }
+        Self {
+            min: point,
+            max: point,
+        }
     }
 
     /// The smallest box holding both `self` and `other`.
@@ -170,7 +173,9 @@ fn element_boxes<const DIM: usize, const N: usize>(
         .map(|element| {
             element[1..]
                 .iter()
-                .fold(vertex_boxes[element[0]], |aabb, &vertex| aabb.union(&vertex_boxes[vertex]))
+                .fold(vertex_boxes[element[0]], |aabb, &vertex| {
+                    aabb.union(&vertex_boxes[vertex])
+                })
         })
         .collect())
 }

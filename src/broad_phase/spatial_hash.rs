@@ -18,7 +18,11 @@ fn bucket(key: u64, bits: u32) -> usize {
 }
 
 impl BroadPhase for SpatialHash {
-    fn overlapping_pairs<const DIM: usize, F>(&self, pairs: BoxPairs<'_, DIM>, keep: &F) -> Vec<[usize; 2]>
+    fn overlapping_pairs<const DIM: usize, F>(
+        &self,
+        pairs: BoxPairs<'_, DIM>,
+        keep: &F,
+    ) -> Vec<[usize; 2]>
     where
         F: Fn(usize, usize) -> bool + Sync,
     {
@@ -38,7 +42,10 @@ impl BroadPhase for SpatialHash {
             .flatten_iter()
             .collect();
         // About two buckets per entry keeps chains short; a counting sort fills the table.
-        let bits = (2 * cell_entries.len()).next_power_of_two().trailing_zeros().clamp(1, 63);
+        let bits = (2 * cell_entries.len())
+            .next_power_of_two()
+            .trailing_zeros()
+            .clamp(1, 63);
         let mut bucket_starts = vec![0_usize; (1 << bits) + 1];
         for &(key, _) in &cell_entries {
             bucket_starts[bucket(key, bits) + 1] += 1;
@@ -63,7 +70,10 @@ impl BroadPhase for SpatialHash {
                         continue;
                     }
                     let target = &targets[j];
-                    if query.overlaps(target) && grid.reference_key(query, target) == key && keep(i, j) {
+                    if query.overlaps(target)
+                        && grid.reference_key(query, target) == key
+                        && keep(i, j)
+                    {
                         out.push([i, j]);
                     }
                 }

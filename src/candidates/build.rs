@@ -7,7 +7,8 @@ use super::{
     codimensional_edges, codimensional_vertices,
 };
 use crate::broad_phase::{
-    Aabb, BoxPairs, BroadPhase, BroadPhaseMethod, check_element_indices, edge_boxes, face_boxes, vertex_boxes,
+    Aabb, BoxPairs, BroadPhase, BroadPhaseMethod, check_element_indices, edge_boxes, face_boxes,
+    vertex_boxes,
 };
 use crate::error::{Error, Result};
 
@@ -24,6 +25,28 @@ pub(crate) struct MeshBoxes<'a, const DIM: usize> {
     pub codimensional_edges: &'a [usize],
 }
 
+/// The pairs in lexicographic order, by a counting sort on the first index (below
+/// `num_first`) and a sort of each first index's few second indices: much faster than a
+/// comparison sort of the whole list.
+fn sorted_pairs(pairs: Vec<[usize; 2]>, num_first: usize) -> Vec<[usize; 2]> {
+    let mut starts = vec![0_usize; num_first + 1];
+    for pair in &pairs {
+        starts[pair[0] + 1] += 1;
+    }
+    for k in 1..starts.len() {
+        starts[k] += starts[k - 1];
+    }
+    let mut sorted = vec![[0, 0]; pairs.len()];
+    for pair in pairs {
+        sorted[starts[pair[0]]] = pair;
+        starts[pair[0]] += 1;
+    }
+    sorted
+        .par_chunk_by_mut(|a, b| a[0] == b[0])
+        .for_each(|run| run.sort_unstable());
+    sorted
+}
+
 /// The boxes of the listed elements, in list order.
 fn gather<const DIM: usize>(boxes: &[Aabb<DIM>], ids: &[usize]) -> Vec<Aabb<DIM>> {
     ids.par_iter().map(|&id| boxes[id]).collect()
@@ -36,7 +59,11 @@ fn gather<const DIM: usize>(boxes: &[Aabb<DIM>], ids: &[usize]) -> Vec<Aabb<DIM>
 ///
 /// Elements sharing a vertex never pair; a pair is kept only if `can_collide` holds for at
 /// least one (vertex of one, vertex of the other) combination, as in IPC Toolkit.
-pub(crate) fn detect_candidates<const DIM: usize, B, C>(mesh: &MeshBoxes<'_, DIM>, method: &B, can_collide: &C) -> Candidates
+pub(crate) fn detect_candidates<const DIM: usize, B, C>(
+    mesh: &MeshBoxes<'_, DIM>,
+    method: &B,
+    can_collide: &C,
+) -> Candidates
 where
     B: BroadPhase,
     C: Fn(usize, usize) -> bool + Sync,
@@ -47,10 +74,15 @@ where
     let codim_vertices = mesh.codimensional_vertices;
     if codim_vertices.len() > 1 {
         let boxes = gather(mesh.vertex_boxes, codim_vertices);
-        candidates.vv = method
-            .overlapping_pairs(BoxPairs::Within(&boxes), &|p, q| can_collide(codim_vertices[p], codim_vertices[q]))
-            .into_iter()
-            .map(|[p, q]| VertexVertexCandidate { vertex0_id: codim_vertices[p], vertex1_id: codim_vertices[q] })
+        let candidates_vv = method.overlapping_pairs(BoxPairs::Within(&boxes), &|p, q| {
+            can_collide(codim_vertices[p], codim_vertices[q])
+        });
+        candidates.vv = sorted_pairs(candidates_vv, boxes.len())
+            .into_par_iter()
+            .map(|[p, q]| VertexVertexCandidate {
+                vertex0_id: codim_vertices[p],
+                vertex1_id: codim_vertices[q],
+            })
             .collect();
     }
 
@@ -59,9 +91,12 @@ where
         vertex_id != a && vertex_id != b && (can_collide(vertex_id, a) || can_collide(vertex_id, b))
     };
     if DIM == 2 {
-        candidates.ev = method
-            .overlapping_pairs(BoxPairs::Between(mesh.edge_boxes, mesh.vertex_boxes), &edge_vertex_keep)
-            .into_iter()
+        let pairs = method.overlapping_pairs(
+            BoxPairs::Between(mesh.edge_boxes, mesh.vertex_boxes),
+            &edge_vertex_keep,
+        );
+        candidates.ev = sorted_pairs(pairs, edges.len())
+            .into_par_iter()
             .map(|[edge_id, vertex_id]| EdgeVertexCandidate { edge_id, vertex_id })
             .collect();
     } else {
@@ -69,38 +104,48 @@ where
         if !codim_edges.is_empty() && !codim_vertices.is_empty() {
             let edge_boxes = gather(mesh.edge_boxes, codim_edges);
             let vertex_boxes = gather(mesh.vertex_boxes, codim_vertices);
-            candidates.ev = method
+            let pairs = method
                 .overlapping_pairs(BoxPairs::Between(&edge_boxes, &vertex_boxes), &|p, q| {
                     edge_vertex_keep(codim_edges[p], codim_vertices[q])
+                });
+            candidates.ev = sorted_pairs(pairs, codim_edges.len())
+                .into_par_iter()
+                .map(|[p, q]| EdgeVertexCandidate {
+                    edge_id: codim_edges[p],
+                    vertex_id: codim_vertices[q],
                 })
-                .into_iter()
-                .map(|[p, q]| EdgeVertexCandidate { edge_id: codim_edges[p], vertex_id: codim_vertices[q] })
                 .collect();
         }
 
-        candidates.ee = method
-            .overlapping_pairs(BoxPairs::Within(mesh.edge_boxes), &|i, j| {
-                let ([a0, a1], [b0, b1]) = (edges[i], edges[j]);
-                a0 != b0
-                    && a0 != b1
-                    && a1 != b0
-                    && a1 != b1
-                    && (can_collide(a0, b0) || can_collide(a0, b1) || can_collide(a1, b0) || can_collide(a1, b1))
-            })
-            .into_iter()
+        let pairs = method.overlapping_pairs(BoxPairs::Within(mesh.edge_boxes), &|i, j| {
+            let ([a0, a1], [b0, b1]) = (edges[i], edges[j]);
+            a0 != b0
+                && a0 != b1
+                && a1 != b0
+                && a1 != b1
+                && (can_collide(a0, b0)
+                    || can_collide(a0, b1)
+                    || can_collide(a1, b0)
+                    || can_collide(a1, b1))
+        });
+        candidates.ee = sorted_pairs(pairs, edges.len())
+            .into_par_iter()
             .map(|[edge0_id, edge1_id]| EdgeEdgeCandidate { edge0_id, edge1_id })
             .collect();
 
-        candidates.fv = method
-            .overlapping_pairs(BoxPairs::Between(mesh.face_boxes, mesh.vertex_boxes), &|face_id, vertex_id| {
+        let pairs = method.overlapping_pairs(
+            BoxPairs::Between(mesh.face_boxes, mesh.vertex_boxes),
+            &|face_id, vertex_id| {
                 let face: [usize; 3] = faces[face_id];
                 !face.contains(&vertex_id) && face.iter().any(|&f| can_collide(vertex_id, f))
-            })
-            .into_iter()
+            },
+        );
+        candidates.fv = sorted_pairs(pairs, faces.len())
+            .into_par_iter()
             .map(|[face_id, vertex_id]| FaceVertexCandidate { face_id, vertex_id })
             .collect();
     }
-    candidates.sort();
+    // Every list is now in canonical order: sorted, and symmetric pairs come as [i, j], i < j.
     candidates
 }
 
@@ -120,7 +165,10 @@ where
     let num_vertices = vertex_boxes.len();
     let edge_boxes = edge_boxes(&vertex_boxes, edges)?;
     let (face_boxes, codim_edges) = if DIM == 3 {
-        (face_boxes(&vertex_boxes, faces)?, codimensional_edges(num_vertices, edges, faces))
+        (
+            face_boxes(&vertex_boxes, faces)?,
+            codimensional_edges(num_vertices, edges, faces),
+        )
     } else {
         // 2D collisions involve edges and vertices only; faces are checked, not boxed.
         check_element_indices("faces", faces, num_vertices)?;
@@ -157,9 +205,16 @@ impl Candidates {
         inflation_radius: f64,
         method: BroadPhaseMethod,
     ) -> Result<Self> {
-        Self::build_from_arrays_with_filter(vertices_t0, vertices_t1, dim, edges, faces, inflation_radius, method, &|_, _| {
-            true
-        })
+        Self::build_from_arrays_with_filter(
+            vertices_t0,
+            vertices_t1,
+            dim,
+            edges,
+            faces,
+            inflation_radius,
+            method,
+            &|_, _| true,
+        )
     }
 
     /// [`Candidates::build_from_arrays`] keeping only pairs of elements with at least one
@@ -180,9 +235,28 @@ impl Candidates {
         C: Fn(usize, usize) -> bool + Sync,
     {
         match dim {
-            2 => build::<2, C>(vertices_t0, vertices_t1, edges, faces, inflation_radius, method, can_collide),
-            3 => build::<3, C>(vertices_t0, vertices_t1, edges, faces, inflation_radius, method, can_collide),
-            _ => Err(Error::OutOfRange { name: "dim".to_owned(), reason: format!("must be 2 or 3, got {dim}") }),
+            2 => build::<2, C>(
+                vertices_t0,
+                vertices_t1,
+                edges,
+                faces,
+                inflation_radius,
+                method,
+                can_collide,
+            ),
+            3 => build::<3, C>(
+                vertices_t0,
+                vertices_t1,
+                edges,
+                faces,
+                inflation_radius,
+                method,
+                can_collide,
+            ),
+            _ => Err(Error::OutOfRange {
+                name: "dim".to_owned(),
+                reason: format!("must be 2 or 3, got {dim}"),
+            }),
         }
     }
 }

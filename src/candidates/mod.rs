@@ -4,7 +4,9 @@ mod build;
 mod candidate;
 mod codimensional;
 
-pub use candidate::{EdgeEdgeCandidate, EdgeVertexCandidate, FaceVertexCandidate, VertexVertexCandidate};
+pub use candidate::{
+    EdgeEdgeCandidate, EdgeVertexCandidate, FaceVertexCandidate, VertexVertexCandidate,
+};
 
 pub(crate) use codimensional::{codimensional_edges, codimensional_vertices};
 
