@@ -120,24 +120,21 @@ impl<const DIM: usize> Grid<DIM> {
         })
     }
 
-    /// The number of the cell holding the lowest corner of the two boxes' intersection.
+    /// Calls `visit(key, starts)` for every cell the box touches; bit `k` of `starts` says
+    /// whether the box starts (has its lowest cell) there along axis `k`.
     ///
-    /// That corner lies in both boxes, so both were entered in its cell; reporting a pair only
-    /// from that one cell reports it exactly once without a deduplication pass.
+    /// Two overlapping boxes are both entered in the cell holding the lowest corner of their
+    /// intersection, and that corner's cell is where, on every axis, one of them starts
+    /// (the cell map is monotone, so the cell of a maximum is the maximum of the cells):
+    /// `starts_a | starts_b` has all `DIM` bits set there and in no other shared cell.
+    /// Reporting a pair only there reports it exactly once, without deduplication.
     #[inline]
-    pub fn reference_key(&self, a: &Aabb<DIM>, b: &Aabb<DIM>) -> u64 {
-        self.key(std::array::from_fn(|axis| {
-            self.cell(a.min[axis].max(b.min[axis]), axis)
-        }))
-    }
-
-    /// Calls `visit(key)` for every cell the box touches.
-    #[inline]
-    pub fn for_each_cell(&self, aabb: &Aabb<DIM>, mut visit: impl FnMut(u64)) {
+    pub fn for_each_cell(&self, aabb: &Aabb<DIM>, mut visit: impl FnMut(u64, u64)) {
         let (low, high) = self.cell_range(aabb);
         let mut cell = low;
         loop {
-            visit(self.key(cell));
+            let starts = (0..DIM).fold(0_u64, |bits, axis| bits | (((cell[axis] == low[axis]) as u64) << axis));
+            visit(self.key(cell), starts);
             // Odometer increment over the DIM axes.
             let mut axis = 0;
             loop {

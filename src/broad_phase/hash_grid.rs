@@ -22,17 +22,19 @@ impl BroadPhase for HashGrid {
     {
         let boxes = JoinedBoxes::new(pairs);
         let num_first = boxes.first.len();
-        // Entries are packed as cell number (high bits) and box id (low bits) in one u64, so
-        // one integer sort orders them by cell and, within a cell, by id.
+        // Entries are packed as cell number (high bits), box id, and the box's start bits in
+        // the cell (low DIM bits, see `Grid::for_each_cell`) in one u64, so one integer sort
+        // orders them by cell and, within a cell, by id.
         let id_bits = usize::BITS - boxes.len().leading_zeros();
-        let grid = Grid::fit(boxes, 64 - id_bits);
-        let id_mask = (1_u64 << id_bits) - 1;
+        let low_bits = id_bits + DIM as u32;
+        let grid = Grid::fit(boxes, 64 - low_bits);
+        let all_axes = (1_u64 << DIM) - 1;
         let mut entries: Vec<u64> = (0..boxes.len())
             .into_par_iter()
             .with_min_len(256)
             .fold(Vec::new, |mut entries, id| {
-                grid.for_each_cell(boxes.get(id), |key| {
-                    entries.push((key << id_bits) | id as u64)
+                grid.for_each_cell(boxes.get(id), |key, starts| {
+                    entries.push((key << low_bits) | ((id as u64) << DIM) | starts)
                 });
                 entries
             })
@@ -41,23 +43,27 @@ impl BroadPhase for HashGrid {
         entries.par_sort_unstable();
         let mut run_starts: Vec<usize> = (0..entries.len())
             .into_par_iter()
-            .filter(|&k| k == 0 || entries[k] >> id_bits != entries[k - 1] >> id_bits)
+            .filter(|&k| k == 0 || entries[k] >> low_bits != entries[k - 1] >> low_bits)
             .collect();
         run_starts.push(entries.len());
         // The boxes in entry order, so each cell's pair tests read contiguous memory.
         let ids: Vec<usize> = entries
             .par_iter()
-            .map(|&entry| (entry & id_mask) as usize)
+            .map(|&entry| ((entry >> DIM) & ((1 << id_bits) - 1)) as usize)
             .collect();
         let cell_boxes: Vec<Aabb<DIM>> = ids.par_iter().map(|&id| *boxes.get(id)).collect();
         let within = matches!(pairs, BoxPairs::Within(_));
         collect_pairs(run_starts.len() - 1, 1, |run, out| {
             let range = run_starts[run]..run_starts[run + 1];
-            let key = entries[range.start] >> id_bits;
+            let cell_entries = &entries[range.clone()];
             let (cell_ids, cell_boxes) = (&ids[range.clone()], &cell_boxes[range]);
             let mut report = |p: usize, q: usize| {
+                // Only the cell holding the intersection's lowest corner reports the pair.
+                if (cell_entries[p] | cell_entries[q]) & all_axes != all_axes {
+                    return;
+                }
                 let (a, b) = (&cell_boxes[p], &cell_boxes[q]);
-                if a.overlaps(b) && grid.reference_key(a, b) == key {
+                if a.overlaps(b) {
                     let (i, j) = (cell_ids[p], cell_ids[q]);
                     let pair = if within { [i, j] } else { [i, j - num_first] };
                     if keep(pair[0], pair[1]) {

@@ -31,12 +31,15 @@ impl BroadPhase for SpatialHash {
             BoxPairs::Between(first, second) => (first, second, false),
         };
         let grid = Grid::fit(JoinedBoxes::new(pairs), 64);
+        let all_axes = (1_u64 << DIM) - 1;
+        // Each entry: the cell number, and the box id with its start bits in that cell (see
+        // `Grid::for_each_cell`) in the low DIM bits.
         let cell_entries: Vec<(u64, usize)> = targets
             .par_iter()
             .enumerate()
             .with_min_len(256)
             .fold(Vec::new, |mut entries, (id, aabb)| {
-                grid.for_each_cell(aabb, |key| entries.push((key, id)));
+                grid.for_each_cell(aabb, |key, starts| entries.push((key, (id << DIM) | starts as usize)));
                 entries
             })
             .flatten_iter()
@@ -55,25 +58,25 @@ impl BroadPhase for SpatialHash {
         }
         let mut cursor = bucket_starts.clone();
         let mut entries = vec![(0_u64, 0_usize); cell_entries.len()];
-        for &(key, id) in &cell_entries {
+        for &(key, packed) in &cell_entries {
             let slot = &mut cursor[bucket(key, bits)];
-            entries[*slot] = (key, id);
+            entries[*slot] = (key, packed);
             *slot += 1;
         }
         collect_pairs(queries.len(), 64, |i, out| {
             let query = &queries[i];
-            grid.for_each_cell(query, |key| {
+            grid.for_each_cell(query, |key, query_starts| {
                 let b = bucket(key, bits);
-                for &(entry_key, j) in &entries[bucket_starts[b]..bucket_starts[b + 1]] {
+                for &(entry_key, packed) in &entries[bucket_starts[b]..bucket_starts[b + 1]] {
+                    let j = packed >> DIM;
+                    // Only the cell holding the intersection's lowest corner reports the pair.
+                    let reported_here = (packed as u64 | query_starts) & all_axes == all_axes;
                     // Other cells hashed to this bucket are skipped by their key.
-                    if entry_key != key || (within && j <= i) {
+                    if entry_key != key || !reported_here || (within && j <= i) {
                         continue;
                     }
                     let target = &targets[j];
-                    if query.overlaps(target)
-                        && grid.reference_key(query, target) == key
-                        && keep(i, j)
-                    {
+                    if query.overlaps(target) && keep(i, j) {
                         out.push([i, j]);
                     }
                 }
