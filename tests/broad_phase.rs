@@ -308,6 +308,7 @@ fn assert_all_methods_agree(mesh: &Mesh, vertices_t1: Option<&[f64]>, radius: f6
 }
 
 /// The candidates by the documented rules, with an O(n^2) loop (small meshes only).
+#[allow(clippy::needless_range_loop)]
 fn naive_candidates(
     mesh: &Mesh,
     vertices_t1: Option<&[f64]>,
@@ -602,7 +603,7 @@ fn box_pairs_of_every_method_equal_brute_force_on_random_and_degenerate_boxes() 
         lattice,
         huge_and_tiny,
     ];
-    let keep = |i: usize, j: usize| (i * 7 + j) % 5 != 0;
+    let keep = |i: usize, j: usize| !(i * 7 + j).is_multiple_of(5);
     for first in &sets {
         let reference =
             sorted(BroadPhaseMethod::BruteForce.overlapping_pairs(BoxPairs::Within(first), &keep));
@@ -766,5 +767,6 @@ fn clear_empties_and_sort_canonicalises() {
     shuffled.sort();
     assert_eq!(shuffled, candidates);
     candidates.clear();
-    assert!(candidates.is_empty() && candidates.len() == 0);
+    assert!(candidates.is_empty());
+    assert_eq!(candidates.len(), 0);
 }

@@ -74,7 +74,7 @@ impl<const DIM: usize> Aabb<DIM> {
 
 /// Fails unless `vertices` is a flat row-major array of `DIM`-vectors of finite numbers.
 fn check_vertices<const DIM: usize>(name: &str, vertices: &[f64]) -> Result<()> {
-    if vertices.len() % DIM != 0 {
+    if !vertices.len().is_multiple_of(DIM) {
         return Err(Error::Shape {
             name: name.to_owned(),
             expected: format!("a flat row-major array whose length is a multiple of dim = {DIM}"),
@@ -158,7 +158,6 @@ pub fn vertex_boxes<const DIM: usize>(
 }
 
 // The box of every element (edge or face): the union of its vertices' boxes.
-///
 // Built from the vertex boxes, it inherits their inflation, sweep and outward rounding
 // (the union of boxes is exact: only min and max are taken).
 fn element_boxes<const DIM: usize, const N: usize>(

@@ -192,7 +192,7 @@ impl Candidates {
     /// `vertices_t0` to `vertices_t1` when that is given (every box then holds the element at
     /// both times), each box inflated by `inflation_radius` on every side.
     ///
-    /// `vertices_t0`/`vertices_t1` are flat row-major (x0, y0, [z0,] x1, ...) with `dim` in
+    /// `vertices_t0`/`vertices_t1` are flat row-major (x0, y0, z0, x1, ... in 3D; x0, y0, x1, ... in 2D) with `dim` in
     /// {2, 3}; `edges` and `faces` index vertices. Which lists are filled, and what never
     /// pairs, is as in IPC Toolkit's `Candidates.build` (see the field docs of
     /// [`Candidates`]); every method gives the same, sorted, lists.
