@@ -1,6 +1,7 @@
 //! Integration tests of the public Rust API: one binary, one module per concern.
 
 mod barrier;
+mod broad_phase;
 mod distance_edge_edge;
 mod distance_point;
 mod linalg;
