@@ -13,7 +13,7 @@ use crate::mesh::CollisionMesh;
 /// the same candidates; they differ in speed.
 #[pyclass(eq, eq_int, frozen, hash, from_py_object, name = "BroadPhaseMethod", module = "diffipc")]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-#[allow(clippy::upper_case_acronyms)]
+#[allow(clippy::upper_case_acronyms, non_camel_case_types)]
 pub enum BroadPhaseMethod {
     /// Every pair, in parallel (the reference).
     BRUTE_FORCE,
@@ -44,6 +44,19 @@ impl From<BroadPhaseMethod> for bp::BroadPhaseMethod {
 
 #[pymethods]
 impl BroadPhaseMethod {
+    /// The member's name.
+    #[getter]
+    fn name(&self) -> &'static str {
+        match self {
+            BroadPhaseMethod::BRUTE_FORCE => "BRUTE_FORCE",
+            BroadPhaseMethod::HASH_GRID => "HASH_GRID",
+            BroadPhaseMethod::SPATIAL_HASH => "SPATIAL_HASH",
+            BroadPhaseMethod::BVH => "BVH",
+            BroadPhaseMethod::SWEEP_AND_PRUNE => "SWEEP_AND_PRUNE",
+            BroadPhaseMethod::SWEEP_AND_TINIEST_QUEUE => "SWEEP_AND_TINIEST_QUEUE",
+        }
+    }
+
     /// Every method, for loops over them.
     #[classattr]
     #[pyo3(name = "ALL")]

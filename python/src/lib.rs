@@ -3,6 +3,7 @@
 
 mod arrays;
 mod barrier;
+mod candidates;
 mod convert;
 mod distance;
 mod enums;
@@ -15,6 +16,7 @@ use pyo3::prelude::*;
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     barrier::register(m)?;
+    candidates::register(m)?;
     distance::register(m)?;
     linalg::register(m)?;
     mesh::register(m)?;

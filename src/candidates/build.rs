@@ -260,3 +260,22 @@ impl Candidates {
         }
     }
 }
+
+impl Candidates {
+    /// The candidates of `mesh` at `vertices_t0`, or swept to `vertices_t1`, every box inflated
+    /// by `inflation_radius`: [`Candidates::build_from_arrays`] on the mesh's edges and faces,
+    /// with the vertex arrays checked against the mesh.
+    pub fn build(
+        mesh: &crate::mesh::CollisionMesh,
+        vertices_t0: &[f64],
+        vertices_t1: Option<&[f64]>,
+        inflation_radius: f64,
+        method: BroadPhaseMethod,
+    ) -> Result<Self> {
+        mesh.check_vertices("vertices_t0", vertices_t0)?;
+        if let Some(v1) = vertices_t1 {
+            mesh.check_vertices("vertices_t1", v1)?;
+        }
+        Self::build_from_arrays(vertices_t0, vertices_t1, mesh.dim(), mesh.edges(), mesh.faces(), inflation_radius, method)
+    }
+}
