@@ -7,6 +7,8 @@
 #![warn(missing_docs)]
 
 pub mod barrier;
+pub mod broad_phase;
+pub mod candidates;
 pub mod distance;
 pub mod error;
 pub mod linalg;
