@@ -1,0 +1,449 @@
+//! The collision set of a mesh: build from the broad phase or from candidates, typed
+//! accessors, and the minimum distance.
+
+use rayon::prelude::*;
+
+use super::{
+    CollisionStencil, EdgeEdgeCollision, EdgeVertexCollision, FaceVertexCollision, PlaneVertexCollision,
+    VertexVertexCollision,
+};
+use crate::broad_phase::BroadPhaseMethod;
+use crate::candidates::{Candidates, EdgeEdgeCandidate, EdgeVertexCandidate, FaceVertexCandidate, VertexVertexCandidate};
+use crate::distance::{
+    EdgeEdgeDistanceType, PointEdgeDistanceType, PointTriangleDistanceType, edge_edge_cross_squarednorm,
+    edge_edge_distance, edge_edge_distance_type, edge_edge_mollifier_threshold, point_edge_distance,
+    point_edge_distance_type, point_point_distance, point_triangle_distance, point_triangle_distance_type,
+};
+use crate::error::{Error, Result, check_positive};
+use crate::mesh::{CollisionMesh, point};
+
+/// How a collision set weighs its collisions.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct CollisionSetOptions {
+    /// Scale each collision by the areas of its elements, as IPC Toolkit does: a
+    /// vertex-vertex candidate by $(a_{v_0} + a_{v_1}) / 2$, an edge-vertex candidate by
+    /// $a_v / 2$, an edge-edge candidate by $(a_{e_a} + a_{e_b}) / 4$, a face-vertex candidate
+    /// by $a_v / 4$ and a plane-vertex pair by $a_v / 2$ (vertex and edge areas of
+    /// [`CollisionMesh::vertex_areas`] and [`CollisionMesh::edge_areas`]); a demoted candidate
+    /// keeps its candidate's weight.
+    pub use_area_weighting: bool,
+    /// Use the improved max approximator of Li et al. 2023 (IPC Toolkit's
+    /// `IMPROVED_MAX_APPROX`). Not supported yet: building with it fails.
+    pub use_improved_max_approximator: bool,
+}
+
+/// The collisions of a mesh at some positions: every pair of elements closer than the
+/// activation distance, by the type of its closest features.
+///
+/// Remembers the mesh's sizes and dimension, so potentials can refuse a different mesh.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Collisions {
+    options: CollisionSetOptions,
+    vv: Vec<VertexVertexCollision>,
+    ev: Vec<EdgeVertexCollision>,
+    ee: Vec<EdgeEdgeCollision>,
+    fv: Vec<FaceVertexCollision>,
+    pv: Vec<PlaneVertexCollision>,
+    dim: usize,
+    mesh_sizes: [usize; 4],
+    dhat: f64,
+    dmin: f64,
+}
+
+/// A candidate resolved to the type of its closest features, before merging.
+enum Resolved {
+    VertexVertex([usize; 2], f64),
+    EdgeVertex(EdgeVertexCollision),
+    EdgeEdge(EdgeEdgeCollision),
+    FaceVertex(FaceVertexCollision),
+}
+
+/// What each candidate needs: positions, the mesh, the activity threshold and the options.
+struct Context<'a> {
+    mesh: &'a CollisionMesh,
+    vertices: &'a [f64],
+    /// $(\hat d + d_{min})^2$: a pair is active below it.
+    active_below: f64,
+    area_weighting: bool,
+}
+
+impl Context<'_> {
+    fn edge_vertex(&self, edge_id: usize, vertex_id: usize, weight: f64) -> Resolved {
+        let [e0, e1] = self.mesh.edges()[edge_id];
+        Resolved::EdgeVertex(EdgeVertexCollision { edge_id, vertex_id, vertex_ids: [vertex_id, e0, e1], weight })
+    }
+
+    fn vertex_vertex_candidate<const DIM: usize>(&self, c: &VertexVertexCandidate) -> Option<Resolved> {
+        let (v0, v1) = (c.vertex0_id, c.vertex1_id);
+        let s = point_point_distance(&point::<DIM>(self.vertices, v0), &point::<DIM>(self.vertices, v1));
+        (s < self.active_below).then(|| {
+            let weight = if self.area_weighting {
+                0.5 * (self.mesh.vertex_area(v0) + self.mesh.vertex_area(v1))
+            } else {
+                1.0
+            };
+            Resolved::VertexVertex([v0, v1], weight)
+        })
+    }
+
+    fn edge_vertex_candidate<const DIM: usize>(&self, c: &EdgeVertexCandidate) -> Option<Resolved> {
+        let [e0, e1] = self.mesh.edges()[c.edge_id];
+        let v = c.vertex_id;
+        let (p, a, b) = (point::<DIM>(self.vertices, v), point::<DIM>(self.vertices, e0), point::<DIM>(self.vertices, e1));
+        let dtype = point_edge_distance_type(&p, &a, &b);
+        if point_edge_distance(&p, &a, &b, dtype) >= self.active_below {
+            return None;
+        }
+        let weight = if self.area_weighting { 0.5 * self.mesh.vertex_area(v) } else { 1.0 };
+        Some(match dtype {
+            PointEdgeDistanceType::P_E0 => Resolved::VertexVertex([v, e0], weight),
+            PointEdgeDistanceType::P_E1 => Resolved::VertexVertex([v, e1], weight),
+            _ => self.edge_vertex(c.edge_id, v, weight),
+        })
+    }
+
+    fn edge_edge_candidate(&self, c: &EdgeEdgeCandidate) -> Option<Resolved> {
+        let edges = self.mesh.edges();
+        let ([a0, a1], [b0, b1]) = (edges[c.edge0_id], edges[c.edge1_id]);
+        let x = |i| point::<3>(self.vertices, i);
+        let (ea0, ea1, eb0, eb1) = (x(a0), x(a1), x(b0), x(b1));
+        let dtype = edge_edge_distance_type(&ea0, &ea1, &eb0, &eb1);
+        if edge_edge_distance(&ea0, &ea1, &eb0, &eb1, dtype) >= self.active_below {
+            return None;
+        }
+        let rest = |i| point::<3>(self.mesh.rest_positions(), i);
+        let eps_x = edge_edge_mollifier_threshold(&rest(a0), &rest(a1), &rest(b0), &rest(b1));
+        let weight = if self.area_weighting {
+            0.25 * (self.mesh.edge_area(c.edge0_id) + self.mesh.edge_area(c.edge1_id))
+        } else {
+            1.0
+        };
+        let edge_edge = |dtype| {
+            Resolved::EdgeEdge(EdgeEdgeCollision {
+                edge0_id: c.edge0_id,
+                edge1_id: c.edge1_id,
+                vertex_ids: [a0, a1, b0, b1],
+                eps_x,
+                dtype,
+                weight,
+            })
+        };
+        // Nearly parallel pairs stay edge-edge whatever their closest features, so the
+        // mollifier can take the barrier smoothly to zero as the edges become parallel.
+        if edge_edge_cross_squarednorm(&ea0, &ea1, &eb0, &eb1) < eps_x {
+            return Some(edge_edge(dtype));
+        }
+        use EdgeEdgeDistanceType::*;
+        Some(match dtype {
+            EA0_EB0 => Resolved::VertexVertex([a0, b0], weight),
+            EA0_EB1 => Resolved::VertexVertex([a0, b1], weight),
+            EA1_EB0 => Resolved::VertexVertex([a1, b0], weight),
+            EA1_EB1 => Resolved::VertexVertex([a1, b1], weight),
+            EA_EB0 => self.edge_vertex(c.edge0_id, b0, weight),
+            EA_EB1 => self.edge_vertex(c.edge0_id, b1, weight),
+            EA0_EB => self.edge_vertex(c.edge1_id, a0, weight),
+            EA1_EB => self.edge_vertex(c.edge1_id, a1, weight),
+            EA_EB | AUTO => edge_edge(EA_EB),
+        })
+    }
+
+    fn face_vertex_candidate(&self, c: &FaceVertexCandidate) -> Option<Resolved> {
+        let face = self.mesh.faces()[c.face_id];
+        let v = c.vertex_id;
+        let x = |i| point::<3>(self.vertices, i);
+        let (p, t0, t1, t2) = (x(v), x(face[0]), x(face[1]), x(face[2]));
+        let dtype = point_triangle_distance_type(&p, &t0, &t1, &t2);
+        if point_triangle_distance(&p, &t0, &t1, &t2, dtype) >= self.active_below {
+            return None;
+        }
+        let weight = if self.area_weighting { 0.25 * self.mesh.vertex_area(v) } else { 1.0 };
+        let face_edges = self.mesh.faces_to_edges()[c.face_id];
+        use PointTriangleDistanceType::*;
+        Some(match dtype {
+            P_T0 => Resolved::VertexVertex([v, face[0]], weight),
+            P_T1 => Resolved::VertexVertex([v, face[1]], weight),
+            P_T2 => Resolved::VertexVertex([v, face[2]], weight),
+            P_E0 => self.edge_vertex(face_edges[0], v, weight),
+            P_E1 => self.edge_vertex(face_edges[1], v, weight),
+            P_E2 => self.edge_vertex(face_edges[2], v, weight),
+            P_T | AUTO => Resolved::FaceVertex(FaceVertexCollision {
+                face_id: c.face_id,
+                vertex_id: v,
+                vertex_ids: [v, face[0], face[1], face[2]],
+                weight,
+            }),
+        })
+    }
+}
+
+fn check_candidate_ids<T>(name: &str, list: &[T], ids: impl Fn(&T) -> [(usize, usize, &'static str); 2]) -> Result<()> {
+    for (index, candidate) in list.iter().enumerate() {
+        for (id, len, what) in ids(candidate) {
+            if id >= len {
+                return Err(Error::OutOfRange {
+                    name: name.to_owned(),
+                    reason: format!("candidate {index} refers to {what} {id}, but the mesh has {len}"),
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+impl Collisions {
+    /// The collisions of `mesh` at `vertices` (flat row-major, [`CollisionMesh::ndof`] values)
+    /// with activation distance `dhat` and thickness `dmin`, candidates found by `method`
+    /// with inflation $(\hat d + d_{min}) / 2$; unweighted.
+    pub fn build(mesh: &CollisionMesh, vertices: &[f64], dhat: f64, dmin: f64, method: BroadPhaseMethod) -> Result<Self> {
+        Self::build_with_options(mesh, vertices, dhat, dmin, method, CollisionSetOptions::default())
+    }
+
+    /// [`Collisions::build`] with the weighting of `options`.
+    pub fn build_with_options(
+        mesh: &CollisionMesh,
+        vertices: &[f64],
+        dhat: f64,
+        dmin: f64,
+        method: BroadPhaseMethod,
+        options: CollisionSetOptions,
+    ) -> Result<Self> {
+        check_build_arguments(mesh, vertices, dhat, dmin, options)?;
+        let candidates = Candidates::build_from_arrays(
+            vertices,
+            None,
+            mesh.dim(),
+            mesh.edges(),
+            mesh.faces(),
+            0.5 * (dhat + dmin),
+            method,
+        )?;
+        Self::from_candidates(&candidates, mesh, vertices, dhat, dmin, options)
+    }
+
+    /// The collisions among `candidates` (of `mesh`) at `vertices`: each candidate within
+    /// $\hat d + d_{min}$ becomes the collision of its closest features; duplicates merge by
+    /// summing weights. Plane-vertex pairs come from [`CollisionMesh::planes`].
+    pub fn from_candidates(
+        candidates: &Candidates,
+        mesh: &CollisionMesh,
+        vertices: &[f64],
+        dhat: f64,
+        dmin: f64,
+        options: CollisionSetOptions,
+    ) -> Result<Self> {
+        check_build_arguments(mesh, vertices, dhat, dmin, options)?;
+        let (nv, ne, nf) = (mesh.num_vertices(), mesh.num_edges(), mesh.num_faces());
+        check_candidate_ids("candidates.vv", &candidates.vv, |c| {
+            [(c.vertex0_id, nv, "vertex"), (c.vertex1_id, nv, "vertex")]
+        })?;
+        check_candidate_ids("candidates.ev", &candidates.ev, |c| [(c.edge_id, ne, "edge"), (c.vertex_id, nv, "vertex")])?;
+        check_candidate_ids("candidates.ee", &candidates.ee, |c| [(c.edge0_id, ne, "edge"), (c.edge1_id, ne, "edge")])?;
+        check_candidate_ids("candidates.fv", &candidates.fv, |c| [(c.face_id, nf, "face"), (c.vertex_id, nv, "vertex")])?;
+        if mesh.dim() == 2 && !(candidates.ee.is_empty() && candidates.fv.is_empty()) {
+            return Err(Error::OutOfRange {
+                name: "candidates".into(),
+                reason: "a 2D mesh has only vertex-vertex and edge-vertex candidates".into(),
+            });
+        }
+
+        let context = Context {
+            mesh,
+            vertices,
+            active_below: (dhat + dmin) * (dhat + dmin),
+            area_weighting: options.use_area_weighting,
+        };
+        let mut resolved: Vec<Resolved> = Vec::new();
+        if mesh.dim() == 2 {
+            resolved.par_extend(candidates.vv.par_iter().filter_map(|c| context.vertex_vertex_candidate::<2>(c)));
+            resolved.par_extend(candidates.ev.par_iter().filter_map(|c| context.edge_vertex_candidate::<2>(c)));
+        } else {
+            resolved.par_extend(candidates.vv.par_iter().filter_map(|c| context.vertex_vertex_candidate::<3>(c)));
+            resolved.par_extend(candidates.ev.par_iter().filter_map(|c| context.edge_vertex_candidate::<3>(c)));
+            resolved.par_extend(candidates.ee.par_iter().filter_map(|c| context.edge_edge_candidate(c)));
+            resolved.par_extend(candidates.fv.par_iter().filter_map(|c| context.face_vertex_candidate(c)));
+        }
+
+        let mut collisions = Collisions {
+            options,
+            dim: mesh.dim(),
+            mesh_sizes: mesh_sizes(mesh),
+            dhat,
+            dmin,
+            ..Default::default()
+        };
+        let mut vv_raw = Vec::new();
+        let mut ev_raw = Vec::new();
+        for r in resolved {
+            match r {
+                Resolved::VertexVertex([a, b], weight) => vv_raw.push(([a.min(b), a.max(b)], weight)),
+                Resolved::EdgeVertex(c) => ev_raw.push(c),
+                Resolved::EdgeEdge(c) => collisions.ee.push(c),
+                Resolved::FaceVertex(c) => collisions.fv.push(c),
+            }
+        }
+        // The same closest features reached from several candidates are one collision
+        // whose weight is the sum of theirs.
+        vv_raw.par_sort_by_key(|&(ids, _)| ids);
+        for (ids, weight) in vv_raw {
+            match collisions.vv.last_mut() {
+                Some(last) if last.vertex_ids == ids => last.weight += weight,
+                _ => collisions.vv.push(VertexVertexCollision { vertex_ids: ids, weight }),
+            }
+        }
+        ev_raw.par_sort_by_key(|c| (c.edge_id, c.vertex_id));
+        for c in ev_raw {
+            match collisions.ev.last_mut() {
+                Some(last) if (last.edge_id, last.vertex_id) == (c.edge_id, c.vertex_id) => last.weight += c.weight,
+                _ => collisions.ev.push(c),
+            }
+        }
+        collisions.pv = plane_vertex_collisions(mesh, vertices, &context);
+        Ok(collisions)
+    }
+
+    /// The options the set was built with.
+    pub fn options(&self) -> CollisionSetOptions {
+        self.options
+    }
+
+    /// The activation distance $\hat d$ the set was built with.
+    pub fn dhat(&self) -> f64 {
+        self.dhat
+    }
+
+    /// The thickness $d_{min}$ the set was built with.
+    pub fn dmin(&self) -> f64 {
+        self.dmin
+    }
+
+    /// The dimension of the mesh the set was built for (0 for an empty default set).
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
+
+    /// The vertex-vertex collisions, sorted by vertex ids (smaller id first).
+    pub fn vv(&self) -> &[VertexVertexCollision] {
+        &self.vv
+    }
+
+    /// The edge-vertex collisions, sorted by (edge, vertex).
+    pub fn ev(&self) -> &[EdgeVertexCollision] {
+        &self.ev
+    }
+
+    /// The edge-edge collisions (3D).
+    pub fn ee(&self) -> &[EdgeEdgeCollision] {
+        &self.ee
+    }
+
+    /// The face-vertex collisions (3D).
+    pub fn fv(&self) -> &[FaceVertexCollision] {
+        &self.fv
+    }
+
+    /// The plane-vertex collisions.
+    pub fn pv(&self) -> &[PlaneVertexCollision] {
+        &self.pv
+    }
+
+    /// The number of collisions of all types.
+    pub fn len(&self) -> usize {
+        self.vv.len() + self.ev.len() + self.ee.len() + self.fv.len() + self.pv.len()
+    }
+
+    /// Whether there is no collision.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Fails unless `mesh` has the dimension and the numbers of vertices, edges, faces and
+    /// planes of the mesh this set was built for.
+    pub fn check_mesh(&self, mesh: &CollisionMesh) -> Result<()> {
+        if self.dim == 0 && self.is_empty() {
+            return Ok(());
+        }
+        let sizes = mesh_sizes(mesh);
+        if mesh.dim() != self.dim || sizes != self.mesh_sizes {
+            return Err(Error::Shape {
+                name: "mesh".into(),
+                expected: format!(
+                    "the mesh the collisions were built for ({}D, {} vertices, {} edges, {} faces, {} planes)",
+                    self.dim, self.mesh_sizes[0], self.mesh_sizes[1], self.mesh_sizes[2], self.mesh_sizes[3]
+                ),
+                got: format!("{}D, {} vertices, {} edges, {} faces, {} planes", mesh.dim(), sizes[0], sizes[1], sizes[2], sizes[3]),
+            });
+        }
+        Ok(())
+    }
+
+    /// The smallest squared distance $s$ over all collisions at `vertices` (each by its
+    /// collision type, as IPC Toolkit), or infinity without collisions.
+    pub fn compute_minimum_distance(&self, mesh: &CollisionMesh, vertices: &[f64]) -> Result<f64> {
+        self.check_mesh(mesh)?;
+        mesh.check_vertices("vertices", vertices)?;
+        Ok(match self.dim {
+            2 => self.minimum_distance_dim::<2, 4, 6>(vertices),
+            _ => self.minimum_distance_dim::<3, 6, 9>(vertices),
+        })
+    }
+
+    fn minimum_distance_dim<const DIM: usize, const NVV: usize, const NEV: usize>(&self, vertices: &[f64]) -> f64
+    where
+        VertexVertexCollision: CollisionStencil<NVV>,
+        EdgeVertexCollision: CollisionStencil<NEV>,
+        PlaneVertexCollision: CollisionStencil<DIM>,
+    {
+        fn min_over<const N: usize, C: CollisionStencil<N>>(list: &[C], vertices: &[f64]) -> f64 {
+            list.par_iter().map(|c| c.distance(&c.gather::<N>(vertices))).reduce(|| f64::INFINITY, f64::min)
+        }
+        let mut minimum = min_over::<NVV, _>(&self.vv, vertices)
+            .min(min_over::<NEV, _>(&self.ev, vertices))
+            .min(min_over::<DIM, _>(&self.pv, vertices));
+        if DIM == 3 {
+            minimum = minimum.min(min_over::<12, _>(&self.ee, vertices)).min(min_over::<12, _>(&self.fv, vertices));
+        }
+        minimum
+    }
+}
+
+fn mesh_sizes(mesh: &CollisionMesh) -> [usize; 4] {
+    [mesh.num_vertices(), mesh.num_edges(), mesh.num_faces(), mesh.planes().len()]
+}
+
+fn check_build_arguments(
+    mesh: &CollisionMesh,
+    vertices: &[f64],
+    dhat: f64,
+    dmin: f64,
+    options: CollisionSetOptions,
+) -> Result<()> {
+    mesh.check_vertices("vertices", vertices)?;
+    check_positive("dhat", dhat)?;
+    if !(dmin >= 0.0 && dmin.is_finite()) {
+        return Err(Error::OutOfRange { name: "dmin".into(), reason: format!("must be finite and >= 0, got {dmin}") });
+    }
+    if options.use_improved_max_approximator {
+        return Err(Error::OutOfRange {
+            name: "use_improved_max_approximator".into(),
+            reason: "the improved max approximator is not supported yet".into(),
+        });
+    }
+    Ok(())
+}
+
+fn plane_vertex_collisions(mesh: &CollisionMesh, vertices: &[f64], context: &Context) -> Vec<PlaneVertexCollision> {
+    let dim = mesh.dim();
+    let mut out = Vec::new();
+    for (plane_id, plane) in mesh.planes().iter().enumerate() {
+        out.par_extend((0..mesh.num_vertices()).into_par_iter().filter_map(|v| {
+            let signed = plane.signed_distance(&vertices[v * dim..(v + 1) * dim]);
+            (signed * signed < context.active_below).then(|| PlaneVertexCollision {
+                plane_id,
+                vertex_ids: [v],
+                plane: *plane,
+                weight: if context.area_weighting { 0.5 * mesh.vertex_area(v) } else { 1.0 },
+            })
+        }));
+    }
+    out
+}
