@@ -14,6 +14,7 @@ pub mod distance;
 pub mod error;
 pub mod linalg;
 pub mod mesh;
+pub mod potentials;
 pub mod scalar;
 pub mod verify;
 

@@ -16,6 +16,7 @@
 //! $\hat d$, where they vanish: $\ln(d / \hat d)$ is taken through `ln_1p` there.
 
 mod barrier_energy;
+mod barrier_kind;
 mod clamped_log_barrier;
 mod clamped_log_sq_barrier;
 mod cubic_barrier;
@@ -24,6 +25,7 @@ mod normalized_clamped_log_barrier;
 mod two_stage_barrier;
 
 pub use barrier_energy::BarrierEnergy;
+pub use barrier_kind::BarrierKind;
 pub use clamped_log_barrier::{
     ClampedLogBarrier, barrier, barrier_first_derivative, barrier_second_derivative,
 };

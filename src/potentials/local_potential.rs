@@ -1,0 +1,107 @@
+//! A potential given by one energy per collision, and its sums over a collision set.
+
+use faer::sparse::{SparseColMat, Triplet};
+use nalgebra::{SMatrix, SVector};
+
+use super::assembly::{add_local_gradients, push_local_hessians, sum_local_values};
+use crate::collisions::{
+    CollisionStencil, Collisions, EdgeEdgeCollision, EdgeVertexCollision, FaceVertexCollision, PlaneVertexCollision,
+    VertexVertexCollision,
+};
+use crate::error::{Error, Result};
+use crate::linalg::PSDProjectionMethod;
+
+/// The energy of one collision as a function of its stencil positions `x`, with its
+/// gradient and Hessian over the stencil.
+pub trait LocalPotential: Sync {
+    /// The energy of `collision` at `x`.
+    fn local_value<const N: usize, C: CollisionStencil<N>>(&self, collision: &C, x: &SVector<f64, N>) -> f64;
+    /// Its gradient with respect to `x`.
+    fn local_gradient<const N: usize, C: CollisionStencil<N>>(&self, collision: &C, x: &SVector<f64, N>)
+    -> SVector<f64, N>;
+    /// Its Hessian with respect to `x`.
+    fn local_hessian<const N: usize, C: CollisionStencil<N>>(
+        &self,
+        collision: &C,
+        x: &SVector<f64, N>,
+    ) -> SMatrix<f64, N, N>;
+}
+
+/// Calls `$body` once per collision list with `$list` bound to it and `$n` to its stencil
+/// size, for the dimension of the set.
+macro_rules! for_each_list {
+    ($collisions:expr, |$list:ident, $n:ident| $body:block) => {{
+        let collisions: &Collisions = $collisions;
+        if collisions.dim() == 2 {
+            { const $n: usize = 4; let $list: &[VertexVertexCollision] = collisions.vv(); $body }
+            { const $n: usize = 6; let $list: &[EdgeVertexCollision] = collisions.ev(); $body }
+            { const $n: usize = 2; let $list: &[PlaneVertexCollision] = collisions.pv(); $body }
+        } else {
+            { const $n: usize = 6; let $list: &[VertexVertexCollision] = collisions.vv(); $body }
+            { const $n: usize = 9; let $list: &[EdgeVertexCollision] = collisions.ev(); $body }
+            { const $n: usize = 12; let $list: &[EdgeEdgeCollision] = collisions.ee(); $body }
+            { const $n: usize = 12; let $list: &[FaceVertexCollision] = collisions.fv(); $body }
+            { const $n: usize = 3; let $list: &[PlaneVertexCollision] = collisions.pv(); $body }
+        }
+    }};
+}
+
+fn check_ndof(collisions: &Collisions, vertices: &[f64]) -> Result<usize> {
+    let ndof = vertices.len();
+    if collisions.dim() != 0 && !ndof.is_multiple_of(collisions.dim()) {
+        return Err(Error::Shape {
+            name: "vertices".into(),
+            expected: format!("rows of {} coordinates", collisions.dim()),
+            got: format!("flat length {ndof}"),
+        });
+    }
+    Ok(ndof)
+}
+
+/// $\sum_k$ `potential.local_value` over every collision of `collisions` at `vertices`
+/// (flat row-major positions of the mesh the set was built for; validate them first).
+pub fn collision_set_value<P: LocalPotential>(potential: &P, collisions: &Collisions, vertices: &[f64]) -> Result<f64> {
+    check_ndof(collisions, vertices)?;
+    let mut total = 0.0;
+    for_each_list!(collisions, |list, N| {
+        total += sum_local_values::<N, _>(list, vertices, |c, x| potential.local_value(c, x));
+    });
+    Ok(total)
+}
+
+/// The gradient of [`collision_set_value`]: a dense vector as long as `vertices`.
+pub fn collision_set_gradient<P: LocalPotential>(
+    potential: &P,
+    collisions: &Collisions,
+    vertices: &[f64],
+) -> Result<Vec<f64>> {
+    let ndof = check_ndof(collisions, vertices)?;
+    let mut gradient = vec![0.0; ndof];
+    for_each_list!(collisions, |list, N| {
+        add_local_gradients::<N, _>(list, vertices, |c, x| potential.local_gradient(c, x), &mut gradient);
+    });
+    Ok(gradient)
+}
+
+/// The Hessian of [`collision_set_value`] as a sparse `ndof x ndof` matrix, each local
+/// Hessian projected by `psd` before assembly.
+pub fn collision_set_hessian<P: LocalPotential>(
+    potential: &P,
+    collisions: &Collisions,
+    vertices: &[f64],
+    psd: PSDProjectionMethod,
+) -> Result<SparseColMat<usize, f64>> {
+    let ndof = check_ndof(collisions, vertices)?;
+    let mut capacity = 0;
+    for_each_list!(collisions, |list, N| {
+        capacity += list.len() * N * N;
+    });
+    let mut triplets: Vec<Triplet<usize, usize, f64>> = Vec::with_capacity(capacity);
+    for_each_list!(collisions, |list, N| {
+        push_local_hessians::<N, _>(list, vertices, |c, x| potential.local_hessian(c, x), psd, &mut triplets);
+    });
+    SparseColMat::try_new_from_triplets(ndof, ndof, &triplets).map_err(|e| Error::OutOfRange {
+        name: "hessian".into(),
+        reason: format!("could not form the sparse matrix: {e:?}"),
+    })
+}
