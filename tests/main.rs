@@ -2,9 +2,11 @@
 
 mod barrier;
 mod broad_phase;
+mod collisions;
 mod distance_edge_edge;
 mod distance_point;
 mod linalg;
 mod mesh;
+mod potentials;
 mod scalar;
 mod verify;

@@ -1,0 +1,234 @@
+//! Barrier potential: value, gradient and Hessian equal IPC Toolkit 1.6.1's on the three
+//! collision cases (with and without dmin and area weighting), finite differences of the
+//! assembled gradient and Hessian, handwritten vs autodiff assembly, PSD projection, bad input.
+
+use diffipc::Error;
+use diffipc::broad_phase::BroadPhaseMethod;
+use diffipc::collisions::{CollisionSetOptions, Collisions};
+use diffipc::linalg::PSDProjectionMethod;
+use diffipc::mesh::{CollisionMesh, edges};
+use diffipc::potentials::BarrierPotential;
+use diffipc::scalar::Derivatives;
+use faer::sparse::SparseColMat;
+
+use crate::collisions::{Case, bunny, sphere, two_cubes};
+
+/// ipctk `BarrierPotential(dhat, 1.0)`: value, |gradient|, |Hessian|_F (none projection).
+/// Measured on the same arrays; the full gradient and Hessian were also compared entrywise
+/// (|g - g_ipctk| / |g_ipctk| <= 2e-15, |H - H_ipctk|_F / |H_ipctk|_F <= 7e-15 on every row).
+struct Expected {
+    dmin: bool,
+    area_weighting: bool,
+    value: f64,
+    gradient_norm: f64,
+    hessian_norm: f64,
+}
+
+const fn e(dmin: bool, area_weighting: bool, value: f64, gradient_norm: f64, hessian_norm: f64) -> Expected {
+    Expected { dmin, area_weighting, value, gradient_norm, hessian_norm }
+}
+
+const BUNNY: [Expected; 4] = [
+    e(false, false, 1.01719639918514985e-08, 2.57846210344381925e-06, 1.49654043024924199e-02),
+    e(false, true, 1.10990633932315390e-12, 2.88820833355436252e-10, 1.61588071452864701e-06),
+    e(true, false, 1.07704183339827790e-08, 2.69791597067464369e-06, 1.58920428760119352e-02),
+    e(true, true, 1.17636261343652228e-12, 3.02277836021125088e-10, 1.71091529366225578e-06),
+];
+const TWO_CUBES: [Expected; 4] = [
+    e(false, false, 4.64388442883698835e-02, 6.96646218492860680e-01, 1.00928729906542216e+02),
+    e(false, true, 2.61226782528716436e-02, 3.48726579703396433e-01, 5.76776927164325599e+01),
+    e(true, false, 4.98794768088434079e-02, 7.40367767710248370e-01, 1.07929259487220122e+02),
+    e(true, true, 2.74452970240145790e-02, 3.66126813942636131e-01, 6.11954061554576043e+01),
+];
+const SPHERE: [Expected; 4] = [
+    e(false, false, 4.06455329679645295e-09, 2.25386482903629953e-06, 1.40093085854973484e-02),
+    e(false, true, 8.96843284731980457e-13, 5.11302939051713786e-10, 3.18480686435659526e-06),
+    e(true, false, 4.35419697118345150e-09, 2.36462623372501358e-06, 1.45533572561341099e-02),
+    e(true, true, 9.60854523883699243e-13, 5.36321725971859461e-10, 3.31013167424941244e-06),
+];
+
+fn frobenius(h: &SparseColMat<usize, f64>) -> f64 {
+    h.val().iter().map(|v| v * v).sum::<f64>().sqrt()
+}
+
+fn close(got: f64, expected: f64, what: &str) {
+    assert!((got - expected).abs() <= 1e-10 * expected.abs(), "{what}: {got:e} vs ipctk {expected:e}");
+}
+
+fn check_case(case: &Case, table: &[Expected]) {
+    let b = BarrierPotential::new(case.dhat).unwrap();
+    for expected in table {
+        let dmin = if expected.dmin { case.dmin } else { 0.0 };
+        let options = CollisionSetOptions { use_area_weighting: expected.area_weighting, ..Default::default() };
+        let c = Collisions::build_with_options(&case.mesh, &case.vertices, case.dhat, dmin, BroadPhaseMethod::default(), options)
+            .unwrap();
+        let what = format!("dmin {dmin}, area weighting {}", expected.area_weighting);
+        close(b.value(&c, &case.mesh, &case.vertices).unwrap(), expected.value, &format!("value, {what}"));
+        let g = b.gradient(&c, &case.mesh, &case.vertices).unwrap();
+        assert_eq!(g.len(), case.mesh.ndof());
+        close(g.iter().map(|v| v * v).sum::<f64>().sqrt(), expected.gradient_norm, &format!("gradient, {what}"));
+        let h = b.hessian(&c, &case.mesh, &case.vertices, PSDProjectionMethod::None).unwrap();
+        assert_eq!((h.nrows(), h.ncols()), (case.mesh.ndof(), case.mesh.ndof()));
+        close(frobenius(&h), expected.hessian_norm, &format!("hessian, {what}"));
+    }
+}
+
+#[test]
+fn tutorial_bunny_equals_ipctk() {
+    check_case(&bunny(), &BUNNY);
+}
+
+#[test]
+fn two_cubes_equal_ipctk() {
+    check_case(&two_cubes(), &TWO_CUBES);
+}
+
+#[test]
+fn generated_sphere_equals_ipctk() {
+    check_case(&sphere(), &SPHERE);
+}
+
+/// A small 3D scene with every collision type: a 2x2-square grid, a triangle above it
+/// (vertex-vertex, edge-vertex, face-vertex) and two free, nearly parallel edges (a mollified
+/// edge-edge pair), plus a plane below.
+fn small_scene() -> (CollisionMesh, Vec<f64>, Collisions) {
+    let mut rest: Vec<f64> = (0..9).flat_map(|k| [(k % 3) as f64, (k / 3) as f64, 0.0]).collect();
+    let mut faces = Vec::new();
+    for j in 0..2 {
+        for i in 0..2 {
+            let a = j * 3 + i;
+            faces.extend([[a, a + 1, a + 4], [a, a + 4, a + 3]]);
+        }
+    }
+    rest.extend([1.02, 1.03, 0.05, 1.5, 1.1, 0.3, 1.1, 1.6, 0.3]);
+    faces.push([9, 10, 11]);
+    rest.extend([3.0, 0.0, 0.0, 4.0, 0.0, 0.0, 3.0, 0.0, 0.1, 4.0, 0.0, 0.1]);
+    let mut all_edges = edges(&faces);
+    all_edges.extend([[12, 13], [14, 15]]);
+    let mesh = CollisionMesh::new(rest.clone(), 3, all_edges, faces)
+        .unwrap()
+        .with_planes([diffipc::mesh::Plane::new(&[0.0, 0.0, -0.1], &[0.0, 0.0, 1.0]).unwrap()])
+        .unwrap();
+    let mut vertices = rest;
+    vertices[15 * 3 + 1] += 0.01;
+    vertices[15 * 3] += 0.003;
+    let c = Collisions::build_with_options(
+        &mesh,
+        &vertices,
+        0.2,
+        0.01,
+        BroadPhaseMethod::BruteForce,
+        CollisionSetOptions { use_area_weighting: true, ..Default::default() },
+    )
+    .unwrap();
+    (mesh, vertices, c)
+}
+
+#[test]
+fn small_scene_has_every_collision_type() {
+    let (_, _, c) = small_scene();
+    assert!(!c.vv().is_empty() && !c.ev().is_empty() && !c.fv().is_empty() && !c.pv().is_empty());
+    assert_eq!(c.ee().len(), 1);
+    // Rest edges are parallel, so the pair stays edge-edge and mollified.
+    assert!(c.ee()[0].eps_x > 0.0);
+}
+
+#[test]
+fn assembled_gradient_and_hessian_match_finite_differences() {
+    let (mesh, x, c) = small_scene();
+    let b = BarrierPotential::new(0.2).unwrap().with_stiffness(3.0);
+    let value = |y: &[f64]| b.value(&c, &mesh, y).unwrap();
+    let g = b.gradient(&c, &mesh, &x).unwrap();
+    let h = b.hessian(&c, &mesh, &x, PSDProjectionMethod::None).unwrap();
+    let dense = h.to_dense();
+    let step = 1e-6;
+    let g_scale = g.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let h_scale = h.val().iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    for i in 0..x.len() {
+        let (mut plus, mut minus) = (x.clone(), x.clone());
+        plus[i] += step;
+        minus[i] -= step;
+        let fd = (value(&plus) - value(&minus)) / (2.0 * step);
+        assert!((fd - g[i]).abs() <= 1e-6 * g_scale, "gradient {i}: {fd} vs {}", g[i]);
+        let (gp, gm) = (b.gradient(&c, &mesh, &plus).unwrap(), b.gradient(&c, &mesh, &minus).unwrap());
+        for j in 0..x.len() {
+            let fd = (gp[j] - gm[j]) / (2.0 * step);
+            assert!((fd - dense[(j, i)]).abs() <= 1e-6 * h_scale, "hessian ({j}, {i}): {fd} vs {}", dense[(j, i)]);
+        }
+    }
+}
+
+#[test]
+fn autodiff_assembly_equals_handwritten() {
+    let (mesh, x, c) = small_scene();
+    let cubes = two_cubes();
+    let cubes_collisions = Collisions::build(&cubes.mesh, &cubes.vertices, cubes.dhat, cubes.dmin, BroadPhaseMethod::default()).unwrap();
+    for (mesh, x, c, dhat) in [(&mesh, &x, &c, 0.2), (&cubes.mesh, &cubes.vertices, &cubes_collisions, cubes.dhat)] {
+        let hand = BarrierPotential::new(dhat).unwrap();
+        let auto = hand.with_derivatives(Derivatives::Autodiff);
+        let (gh, ga) = (hand.gradient(c, mesh, x).unwrap(), auto.gradient(c, mesh, x).unwrap());
+        let g_scale = gh.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for (a, b) in gh.iter().zip(&ga) {
+            assert!((a - b).abs() <= 1e-10 * g_scale);
+        }
+        for psd in [PSDProjectionMethod::None, PSDProjectionMethod::Clamp, PSDProjectionMethod::Abs] {
+            let hh = hand.hessian(c, mesh, x, psd).unwrap().to_dense();
+            let ha = auto.hessian(c, mesh, x, psd).unwrap().to_dense();
+            let scale = hh.norm_max();
+            assert!((&hh - &ha).norm_max() <= 1e-9 * scale, "{psd:?}");
+        }
+    }
+}
+
+#[test]
+fn projected_hessians_are_positive_semidefinite() {
+    let (mesh, x, c) = small_scene();
+    let b = BarrierPotential::new(0.2).unwrap();
+    let none = b.hessian(&c, &mesh, &x, PSDProjectionMethod::None).unwrap().to_dense();
+    let none_min = none.self_adjoint_eigen(faer::Side::Lower).unwrap().S().column_vector().iter().fold(f64::INFINITY, |m, &v| m.min(v));
+    assert!(none_min < 0.0, "the scene should have an indefinite barrier Hessian");
+    for psd in [PSDProjectionMethod::Clamp, PSDProjectionMethod::Abs] {
+        let h = b.hessian(&c, &mesh, &x, psd).unwrap().to_dense();
+        let eig = h.self_adjoint_eigen(faer::Side::Lower).unwrap();
+        let min = eig.S().column_vector().iter().fold(f64::INFINITY, |m, &v| m.min(v));
+        let max = eig.S().column_vector().iter().fold(0.0f64, |m, &v| m.max(v));
+        assert!(min >= -1e-12 * max, "{psd:?}: {min}");
+    }
+}
+
+#[test]
+fn every_barrier_kind_assembles() {
+    use diffipc::barrier::BarrierKind::*;
+    let (mesh, x, c) = small_scene();
+    for kind in [ClampedLog, NormalizedClampedLog, ClampedLogSq, Cubic, TwoStage] {
+        let hand = BarrierPotential::new(0.2).unwrap().with_barrier(kind);
+        let auto = hand.with_derivatives(Derivatives::Autodiff);
+        assert!(hand.value(&c, &mesh, &x).unwrap() > 0.0, "{kind:?}");
+        let (gh, ga) = (hand.gradient(&c, &mesh, &x).unwrap(), auto.gradient(&c, &mesh, &x).unwrap());
+        let scale = gh.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(gh.iter().zip(&ga).all(|(a, b)| (a - b).abs() <= 1e-10 * scale), "{kind:?}");
+    }
+}
+
+#[test]
+fn bad_input_is_an_error_naming_the_argument() {
+    let case = two_cubes();
+    let c = Collisions::build(&case.mesh, &case.vertices, case.dhat, 0.0, BroadPhaseMethod::default()).unwrap();
+    let name = |e: Error| match e {
+        Error::Shape { name, .. } | Error::NotFinite { name, .. } | Error::OutOfRange { name, .. } => name,
+        other => panic!("unexpected {other:?}"),
+    };
+    assert_eq!(name(BarrierPotential::new(0.0).unwrap_err()), "dhat");
+    let b = BarrierPotential::new(case.dhat).unwrap();
+    let short = &case.vertices[..3];
+    assert_eq!(name(b.value(&c, &case.mesh, short).unwrap_err()), "vertices");
+    assert_eq!(name(b.gradient(&c, &case.mesh, short).unwrap_err()), "vertices");
+    let mut nan = case.vertices.clone();
+    nan[0] = f64::NAN;
+    assert_eq!(name(b.hessian(&c, &case.mesh, &nan, PSDProjectionMethod::None).unwrap_err()), "vertices");
+    let other = bunny();
+    assert_eq!(name(b.value(&c, &other.mesh, &other.vertices).unwrap_err()), "mesh");
+    assert_eq!(name(b.with_stiffness(-1.0).value(&c, &case.mesh, &case.vertices).unwrap_err()), "stiffness");
+    let bad_dhat = BarrierPotential { dhat: -1.0, ..b };
+    assert_eq!(name(bad_dhat.gradient(&c, &case.mesh, &case.vertices).unwrap_err()), "dhat");
+}
