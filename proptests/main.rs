@@ -6,3 +6,4 @@ mod barrier;
 mod distance_edge_edge;
 mod distance_point;
 mod mesh;
+mod potentials;
