@@ -9,10 +9,12 @@
 pub mod barrier;
 pub mod broad_phase;
 pub mod candidates;
+pub mod collisions;
 pub mod distance;
 pub mod error;
 pub mod linalg;
 pub mod mesh;
+pub mod potentials;
 pub mod scalar;
 pub mod verify;
 

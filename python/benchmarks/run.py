@@ -50,14 +50,62 @@ def rows(rng):
     yield "project_to_psd (12x12)", m
 
 
+def scenes():
+    """(name, rest, edges, faces, vertices, dhat): the tutorial case and two generated ones."""
+    import pathlib
+
+    import meshio
+
+    data = pathlib.Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "meshes"
+    m = meshio.read(data / "bunny.ply")
+    V, F = np.asarray(m.points, dtype=float), np.asarray(m.cells_dict["triangle"])
+    squashed = V.copy()
+    squashed[:, 1] *= 0.01
+    yield "bunny squashed (2.5k)", V, ipctk.edges(F), F, squashed, 1e-3
+    for segments, label in [((128, 80), "torus squashed (10k)"), ((256, 160), "torus squashed (41k)")]:
+        V, F = diffipc.torus(*segments)
+        squashed = V.copy()
+        squashed[:, 2] *= 0.02  # top and bottom of the tube 1e-2 apart
+        yield label, V, ipctk.edges(F), F, squashed, 2e-3
+
+
+def median_call(fn) -> float:
+    times = []
+    for _ in range(REPEATS):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def scene_rows():
+    for name, rest, E, F, V, dhat in scenes():
+        ours_mesh, theirs_mesh = diffipc.CollisionMesh(rest, E, F), ipctk.CollisionMesh(rest, E, F)
+        ours_c, theirs_c = diffipc.Candidates(), ipctk.Candidates()
+
+        def ours():
+            ours_c.build(ours_mesh, V, inflation_radius=dhat)
+
+        def theirs():
+            theirs_c.build(theirs_mesh, V, inflation_radius=dhat)
+
+        ours(), theirs()
+        count = len(theirs_c.ee_candidates) + len(theirs_c.fv_candidates)
+        assert len(ours_c) == count + len(theirs_c.vv_candidates) + len(theirs_c.ev_candidates)
+        yield f"candidates build, {name}, {count} pairs", ours, theirs
+
+
 def main():
     rng = np.random.default_rng(0)
-    print(f"{'operation':36} {'calls':>6} {'diffipc ms':>11} {'ipctk ms':>10} {'ratio':>7}")
+    print(f"{'operation':52} {'diffipc ms':>11} {'ipctk ms':>10} {'ratio':>7}")
     for name, args in rows(rng):
         fname = name.split(" ")[0]
         ours = median_time(getattr(diffipc, fname), args) * 1e3
         theirs = median_time(getattr(ipctk, fname), args) * 1e3
-        print(f"{name:36} {len(args):6d} {ours:11.3f} {theirs:10.3f} {theirs / ours:7.2f}")
+        print(f"{name + f' x{len(args)}':52} {ours:11.3f} {theirs:10.3f} {theirs / ours:7.2f}")
+    for name, ours_fn, theirs_fn in scene_rows():
+        ours, theirs = median_call(ours_fn) * 1e3, median_call(theirs_fn) * 1e3
+        print(f"{name:52} {ours:11.3f} {theirs:10.3f} {theirs / ours:7.2f}")
 
 
 if __name__ == "__main__":

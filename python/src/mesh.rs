@@ -214,11 +214,42 @@ pub fn read_mesh<'py>(py: Python<'py>, path: std::path::PathBuf) -> PyResult<(Bo
     Ok((positions_to_numpy(py, &mesh.vertices, 3)?, indices_to_numpy(py, &mesh.faces)?))
 }
 
+/// A subdivided icosahedron on a sphere: (vertices |V| x 3, faces |F| x 3); 5 subdivisions
+/// give 10,242 vertices, 6 give 40,962.
+#[pyfunction]
+#[pyo3(signature = (subdivisions, radius = 1.0))]
+pub fn icosphere<'py>(py: Python<'py>, subdivisions: u32, radius: f64) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<i64>>)> {
+    if subdivisions > 9 {
+        return Err(pyo3::exceptions::PyValueError::new_err(format!("subdivisions: at most 9, got {subdivisions}")));
+    }
+    let mesh = py.detach(|| core::generate::icosphere(subdivisions, radius));
+    Ok((positions_to_numpy(py, &mesh.vertices, 3)?, indices_to_numpy(py, &mesh.faces)?))
+}
+
+/// A torus surface of major_segments x minor_segments vertices: (vertices, faces).
+#[pyfunction]
+#[pyo3(signature = (major_segments, minor_segments, major_radius = 1.0, minor_radius = 0.25))]
+pub fn torus<'py>(
+    py: Python<'py>,
+    major_segments: usize,
+    minor_segments: usize,
+    major_radius: f64,
+    minor_radius: f64,
+) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<i64>>)> {
+    if major_segments < 3 || minor_segments < 3 {
+        return Err(pyo3::exceptions::PyValueError::new_err("major_segments, minor_segments: at least 3 each"));
+    }
+    let mesh = py.detach(|| core::generate::torus(major_segments, minor_segments, major_radius, minor_radius));
+    Ok((positions_to_numpy(py, &mesh.vertices, 3)?, indices_to_numpy(py, &mesh.faces)?))
+}
+
 /// Registers this file's classes and functions.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<CollisionMesh>()?;
     m.add_function(wrap_pyfunction!(edges, m)?)?;
     m.add_function(wrap_pyfunction!(world_bbox_diagonal_length, m)?)?;
     m.add_function(wrap_pyfunction!(read_mesh, m)?)?;
+    m.add_function(wrap_pyfunction!(icosphere, m)?)?;
+    m.add_function(wrap_pyfunction!(torus, m)?)?;
     Ok(())
 }
