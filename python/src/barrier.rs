@@ -56,6 +56,10 @@ macro_rules! barrier_class {
                 concat!(stringify!($name), "()")
             }
 
+            fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+                other.cast::<$name>().is_ok()
+            }
+
             fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, ())> {
                 Ok((slf.get_type().into_any(), ()))
             }
@@ -68,6 +72,38 @@ barrier_class!(NormalizedClampedLogBarrier, "Normalized clamped log barrier (Li 
 barrier_class!(ClampedLogSqBarrier, "Clamped log-squared barrier (Huang et al. 2024): b(d) = (d - dhat)^2 ln^2(d / dhat) on 0 < d < dhat, 0 beyond.");
 barrier_class!(CubicBarrier, "Cubic barrier (Ando 2024): b(d) = -2/(3 dhat) (d - dhat)^3 on d < dhat, 0 beyond (finite, continued below 0).");
 barrier_class!(TwoStageBarrier, "Two-stage barrier (Chen et al. 2025): -dhat^2/4 (ln(2d/dhat) - 1/2) on 0 < d < dhat/2, (dhat - d)^2 / 2 on dhat/2 <= d < dhat, 0 beyond; C^2 at dhat/2.");
+
+/// The core barrier named by a Python barrier object (one of the five classes above).
+pub fn barrier_kind(obj: &Bound<'_, PyAny>) -> PyResult<core::BarrierKind> {
+    use core::BarrierKind::*;
+    Ok(if obj.cast::<ClampedLogBarrier>().is_ok() {
+        ClampedLog
+    } else if obj.cast::<NormalizedClampedLogBarrier>().is_ok() {
+        NormalizedClampedLog
+    } else if obj.cast::<ClampedLogSqBarrier>().is_ok() {
+        ClampedLogSq
+    } else if obj.cast::<CubicBarrier>().is_ok() {
+        Cubic
+    } else if obj.cast::<TwoStageBarrier>().is_ok() {
+        TwoStage
+    } else {
+        return Err(pyo3::exceptions::PyTypeError::new_err(
+            "barrier: expected one of ClampedLogBarrier, NormalizedClampedLogBarrier, ClampedLogSqBarrier, CubicBarrier, TwoStageBarrier",
+        ));
+    })
+}
+
+/// The Python object of a core barrier.
+pub fn barrier_object(py: Python<'_>, kind: core::BarrierKind) -> PyResult<Py<PyAny>> {
+    use core::BarrierKind::*;
+    Ok(match kind {
+        ClampedLog => Py::new(py, ClampedLogBarrier)?.into_any(),
+        NormalizedClampedLog => Py::new(py, NormalizedClampedLogBarrier)?.into_any(),
+        ClampedLogSq => Py::new(py, ClampedLogSqBarrier)?.into_any(),
+        Cubic => Py::new(py, CubicBarrier)?.into_any(),
+        TwoStage => Py::new(py, TwoStageBarrier)?.into_any(),
+    })
+}
 
 /// The clamped log barrier b(d, dhat) = -(d - dhat)^2 ln(d / dhat) on 0 < d < dhat, 0 beyond.
 #[pyfunction]

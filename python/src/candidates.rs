@@ -131,7 +131,7 @@ candidate_class!(FaceVertexCandidate, FaceVertexCandidate, [face_id, vertex_id],
 #[pyclass(module = "diffipc")]
 #[derive(Default)]
 pub struct Candidates {
-    inner: core::Candidates,
+    pub(crate) inner: core::Candidates,
 }
 
 #[pymethods]

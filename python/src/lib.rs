@@ -4,11 +4,13 @@
 mod arrays;
 mod barrier;
 mod candidates;
+mod collisions;
 mod convert;
 mod distance;
 mod enums;
 mod linalg;
 mod mesh;
+mod potentials;
 
 use pyo3::prelude::*;
 
@@ -17,8 +19,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     barrier::register(m)?;
     candidates::register(m)?;
+    collisions::register(m)?;
     distance::register(m)?;
     linalg::register(m)?;
     mesh::register(m)?;
+    potentials::register(m)?;
     Ok(())
 }

@@ -1,0 +1,138 @@
+//! Potentials over collision sets: value, gradient (numpy) and Hessian (scipy.sparse).
+
+use diffipc::potentials as core;
+use diffipc::scalar::Derivatives as CoreDerivatives;
+use faer::sparse::SparseColMat;
+use numpy::PyArray1;
+use pyo3::prelude::*;
+
+use crate::arrays::positions;
+use crate::barrier::{barrier_kind, barrier_object};
+use crate::collisions::Collisions;
+use crate::convert::IntoPy;
+use crate::linalg::PSDProjectionMethod;
+use crate::mesh::CollisionMesh;
+
+/// Which derivatives a potential assembles: closed-form kernels or forward-mode autodiff of
+/// the same energy (to compare the two on a whole problem).
+#[pyclass(eq, eq_int, frozen, hash, from_py_object, name = "Derivatives", module = "diffipc")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[allow(clippy::upper_case_acronyms)]
+pub enum Derivatives {
+    /// Handwritten f64 kernels (the default, fast).
+    HANDWRITTEN,
+    /// num-dual forward-mode autodiff.
+    AUTODIFF,
+}
+
+impl From<Derivatives> for CoreDerivatives {
+    fn from(value: Derivatives) -> Self {
+        match value {
+            Derivatives::HANDWRITTEN => CoreDerivatives::Handwritten,
+            Derivatives::AUTODIFF => CoreDerivatives::Autodiff,
+        }
+    }
+}
+
+/// A faer sparse matrix as a scipy.sparse.csc_matrix (copies the three arrays once).
+pub fn to_scipy_csc<'py>(py: Python<'py>, matrix: &SparseColMat<usize, f64>) -> PyResult<Bound<'py, PyAny>> {
+    let m = matrix.as_ref();
+    let symbolic = m.symbolic();
+    let indptr: Vec<i64> = symbolic.col_ptr().iter().map(|&p| p as i64).collect();
+    let indices: Vec<i32> = symbolic.row_idx().iter().map(|&i| i as i32).collect();
+    let data = PyArray1::from_slice(py, m.val());
+    let sparse = py.import("scipy.sparse")?;
+    let shape = (m.nrows(), m.ncols());
+    sparse.call_method1(
+        "csc_matrix",
+        ((data, PyArray1::from_vec(py, indices), PyArray1::from_vec(py, indptr)), shape),
+    )
+}
+
+/// The barrier potential $B(x) = \kappa \sum_k w_k m_k(x)\, b(d_k(x) - d_{min}^2, \hat s)$ over a
+/// collision set, with $\hat s = \hat d (\hat d + 2 d_{min})$ and $m_k$ the edge-edge mollifier
+/// (1 for other types). `dhat` is a distance; $d_k$ are squared distances.
+#[pyclass(module = "diffipc", frozen)]
+pub struct BarrierPotential {
+    inner: core::BarrierPotential,
+}
+
+#[pymethods]
+impl BarrierPotential {
+    #[new]
+    #[pyo3(signature = (dhat, stiffness = 1.0, barrier = None, derivatives = Derivatives::HANDWRITTEN))]
+    fn new(dhat: f64, stiffness: f64, barrier: Option<&Bound<'_, PyAny>>, derivatives: Derivatives) -> PyResult<Self> {
+        let mut inner = core::BarrierPotential::new(dhat).py()?.with_stiffness(stiffness).with_derivatives(derivatives.into());
+        if let Some(b) = barrier {
+            inner = inner.with_barrier(barrier_kind(b)?);
+        }
+        if !(stiffness >= 0.0 && stiffness.is_finite()) {
+            return Err(pyo3::exceptions::PyValueError::new_err(format!("stiffness: must be finite and >= 0, got {stiffness}")));
+        }
+        Ok(Self { inner })
+    }
+
+    /// The activation distance.
+    #[getter]
+    fn dhat(&self) -> f64 {
+        self.inner.dhat
+    }
+
+    /// The barrier stiffness kappa.
+    #[getter]
+    fn stiffness(&self) -> f64 {
+        self.inner.stiffness
+    }
+
+    /// The barrier function b.
+    #[getter]
+    fn barrier(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        barrier_object(py, self.inner.barrier)
+    }
+
+    /// B at `vertices`.
+    fn __call__(&self, py: Python<'_>, collisions: &Collisions, mesh: &CollisionMesh, vertices: &Bound<'_, PyAny>) -> PyResult<f64> {
+        let (v, _) = positions("vertices", vertices, &[mesh.inner.dim()])?;
+        py.detach(|| self.inner.value(&collisions.inner, &mesh.inner, &v)).py()
+    }
+
+    /// The gradient of B, length ndof (row-flattened vertices).
+    fn gradient<'py>(
+        &self,
+        py: Python<'py>,
+        collisions: &Collisions,
+        mesh: &CollisionMesh,
+        vertices: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let (v, _) = positions("vertices", vertices, &[mesh.inner.dim()])?;
+        let g = py.detach(|| self.inner.gradient(&collisions.inner, &mesh.inner, &v)).py()?;
+        Ok(PyArray1::from_vec(py, g))
+    }
+
+    /// The Hessian of B as a scipy.sparse.csc_matrix (ndof x ndof), each collision's local
+    /// Hessian projected by `project_hessian_to_psd` (NONE, CLAMP or ABS) before assembly.
+    #[pyo3(signature = (collisions, mesh, vertices, project_hessian_to_psd = PSDProjectionMethod::NONE))]
+    fn hessian<'py>(
+        &self,
+        py: Python<'py>,
+        collisions: &Collisions,
+        mesh: &CollisionMesh,
+        vertices: &Bound<'py, PyAny>,
+        project_hessian_to_psd: PSDProjectionMethod,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (v, _) = positions("vertices", vertices, &[mesh.inner.dim()])?;
+        let h = py.detach(|| self.inner.hessian(&collisions.inner, &mesh.inner, &v, project_hessian_to_psd.into())).py()?;
+        to_scipy_csc(py, &h)
+    }
+
+    fn __repr__(&self) -> String {
+        format!("BarrierPotential(dhat={}, stiffness={}, barrier={:?})", self.inner.dhat, self.inner.stiffness, self.inner.barrier)
+    }
+}
+
+/// Registers this file's classes.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Derivatives>()?;
+    m.add_class::<BarrierPotential>()?;
+    Ok(())
+}
