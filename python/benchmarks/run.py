@@ -62,11 +62,11 @@ def scenes():
     squashed = V.copy()
     squashed[:, 1] *= 0.01
     yield "bunny squashed (2.5k)", V, ipctk.edges(F), F, squashed, 1e-3
-    for segments, label in [((128, 80), "torus squashed (10k)"), ((256, 160), "torus squashed (41k)")]:
-        V, F = diffipc.torus(*segments)
+    for subdivisions, label in [(5, "icosphere squashed (10k)"), (6, "icosphere squashed (41k)")]:
+        V, F = diffipc.icosphere(subdivisions)
         squashed = V.copy()
-        squashed[:, 2] *= 0.02  # top and bottom of the tube 1e-2 apart
-        yield label, V, ipctk.edges(F), F, squashed, 2e-3
+        squashed[:, 1] *= 0.01  # the tutorial's squash: top and bottom 2e-2 apart at the pole
+        yield label, V, ipctk.edges(F), F, squashed, 1e-3
 
 
 def median_call(fn) -> float:
@@ -90,22 +90,49 @@ def scene_rows():
             theirs_c.build(theirs_mesh, V, inflation_radius=dhat)
 
         ours(), theirs()
+        # ipctk's boxes are rounded to float32 and report a few pairs whose boxes miss by
+        # ~5e-8; diffipc's set is exact, so it can only be smaller.
         count = len(theirs_c.ee_candidates) + len(theirs_c.fv_candidates)
-        assert len(ours_c) == count + len(theirs_c.vv_candidates) + len(theirs_c.ev_candidates)
-        yield f"candidates build, {name}, {count} pairs", ours, theirs
+        assert len(ours_c) <= count + len(theirs_c.vv_candidates) + len(theirs_c.ev_candidates)
+        yield f"candidates build, {name}, {len(ours_c)} pairs", ours, theirs
+
+        ours_k, theirs_k = diffipc.Collisions(), ipctk.NormalCollisions()
+
+        def ours_build():
+            ours_k.build(ours_mesh, V, dhat)
+
+        def theirs_build():
+            theirs_k.build(theirs_mesh, V, dhat)
+
+        ours_build(), theirs_build()
+        assert len(ours_k) == sum(len(x) for x in (theirs_k.vv_collisions, theirs_k.ev_collisions,
+                                                    theirs_k.ee_collisions, theirs_k.fv_collisions))
+        yield f"collisions build, {name}, {len(ours_k)} collisions", ours_build, theirs_build
+        B, Bt = diffipc.BarrierPotential(dhat), ipctk.BarrierPotential(dhat, 1.0)
+        yield f"barrier value, {name}", lambda: B(ours_k, ours_mesh, V), lambda: Bt(theirs_k, theirs_mesh, V)
+        yield (f"barrier gradient, {name}", lambda: B.gradient(ours_k, ours_mesh, V),
+               lambda: Bt.gradient(theirs_k, theirs_mesh, V))
+        yield (f"barrier hessian, {name}", lambda: B.hessian(ours_k, ours_mesh, V),
+               lambda: Bt.hessian(theirs_k, theirs_mesh, V))
+        clamp, clamp_t = diffipc.PSDProjectionMethod.CLAMP, ipctk.PSDProjectionMethod.CLAMP
+        yield (f"barrier hessian (PSD clamp), {name}", lambda: B.hessian(ours_k, ours_mesh, V, clamp),
+               lambda: Bt.hessian(theirs_k, theirs_mesh, V, clamp_t))
 
 
 def main():
     rng = np.random.default_rng(0)
-    print(f"{'operation':52} {'diffipc ms':>11} {'ipctk ms':>10} {'ratio':>7}")
+    import os
+    print(f"threads: diffipc (rayon) {os.environ.get('RAYON_NUM_THREADS', 'all cores')}, "
+          f"ipctk {ipctk.get_num_threads()}; {os.cpu_count()} cores")
+    print(f"{'operation':60} {'diffipc ms':>11} {'ipctk ms':>10} {'ratio':>7}")
     for name, args in rows(rng):
         fname = name.split(" ")[0]
         ours = median_time(getattr(diffipc, fname), args) * 1e3
         theirs = median_time(getattr(ipctk, fname), args) * 1e3
-        print(f"{name + f' x{len(args)}':52} {ours:11.3f} {theirs:10.3f} {theirs / ours:7.2f}")
+        print(f"{name + f' x{len(args)}':60} {ours:11.3f} {theirs:10.3f} {theirs / ours:7.2f}")
     for name, ours_fn, theirs_fn in scene_rows():
         ours, theirs = median_call(ours_fn) * 1e3, median_call(theirs_fn) * 1e3
-        print(f"{name:52} {ours:11.3f} {theirs:10.3f} {theirs / ours:7.2f}")
+        print(f"{name:60} {ours:11.3f} {theirs:10.3f} {theirs / ours:7.2f}", flush=True)
 
 
 if __name__ == "__main__":
