@@ -4,6 +4,11 @@
 //! `cargo run --release --example tutorial [path/to/mesh.ply]`
 
 use diffipc::barrier::{Barrier, ClampedLogBarrier};
+use diffipc::broad_phase::BroadPhaseMethod;
+use diffipc::collisions::Collisions;
+use diffipc::linalg::PSDProjectionMethod;
+use diffipc::potentials::BarrierPotential;
+use diffipc::scalar::Derivatives;
 use diffipc::distance::{
     PointTriangleDistanceType, point_triangle_distance, point_triangle_distance_gradient,
     point_triangle_distance_hessian, point_triangle_distance_type,
@@ -82,6 +87,43 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("handwritten vs autodiff: gradient {eg:.2e}, Hessian {eh:.2e} (relative, infinity norm)");
     if eg > 1e-8 || eh > 1e-8 {
         return Err("handwritten and autodiff derivatives disagree".into());
+    }
+
+    // IPC Toolkit's tutorial: the collision set of the squashed bunny at dhat = 1e-3 and the
+    // barrier potential over it, assembled by both derivative paths.
+    let dhat = 1e-3;
+    let start = std::time::Instant::now();
+    let collisions = Collisions::build(&mesh, &vertices, dhat, 0.0, BroadPhaseMethod::HashGrid)?;
+    let build_time = start.elapsed();
+    println!(
+        "collisions at dhat {dhat}: {} vertex-vertex, {} edge-vertex, {} edge-edge, {} face-vertex ({:.1} ms)",
+        collisions.vv().len(),
+        collisions.ev().len(),
+        collisions.ee().len(),
+        collisions.fv().len(),
+        build_time.as_secs_f64() * 1e3
+    );
+    let handwritten = BarrierPotential::new(dhat)?;
+    let autodiff = handwritten.with_derivatives(Derivatives::Autodiff);
+    let value = handwritten.value(&collisions, &mesh, &vertices)?;
+    let mut norms = Vec::new();
+    for (name, potential) in [("handwritten", handwritten), ("autodiff", autodiff)] {
+        let start = std::time::Instant::now();
+        let gradient = potential.gradient(&collisions, &mesh, &vertices)?;
+        let hessian = potential.hessian(&collisions, &mesh, &vertices, PSDProjectionMethod::Clamp)?;
+        let norm = gradient.iter().map(|g| g * g).sum::<f64>().sqrt();
+        let frobenius = hessian.val().iter().map(|h| h * h).sum::<f64>().sqrt();
+        println!(
+            "  {name:11}: |grad B| = {norm:.12e}, |hess B|_F = {frobenius:.12e}, {} nonzeros ({:.1} ms)",
+            hessian.compute_nnz(),
+            start.elapsed().as_secs_f64() * 1e3
+        );
+        norms.push(norm);
+    }
+    let worst = (norms[0] - norms[1]).abs() / norms[0];
+    println!("barrier potential B = {value:.12e}; gradient norms of the two paths differ by {worst:.1e} relative");
+    if worst > 1e-10 {
+        return Err("the handwritten and autodiff potentials disagree".into());
     }
     Ok(())
 }
