@@ -16,6 +16,7 @@ pub mod linalg;
 pub mod mesh;
 pub mod potentials;
 pub mod scalar;
+pub mod stiffness;
 pub mod verify;
 
 pub use error::{Error, Result};

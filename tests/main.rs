@@ -9,4 +9,5 @@ mod linalg;
 mod mesh;
 mod potentials;
 mod scalar;
+mod stiffness;
 mod verify;

@@ -11,6 +11,7 @@ mod enums;
 mod linalg;
 mod mesh;
 mod potentials;
+mod stiffness;
 
 use pyo3::prelude::*;
 
@@ -24,5 +25,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     linalg::register(m)?;
     mesh::register(m)?;
     potentials::register(m)?;
+    stiffness::register(m)?;
     Ok(())
 }
