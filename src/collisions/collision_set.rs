@@ -27,8 +27,11 @@ pub struct CollisionSetOptions {
     /// [`CollisionMesh::vertex_areas`] and [`CollisionMesh::edge_areas`]); a demoted candidate
     /// keeps its candidate's weight.
     pub use_area_weighting: bool,
-    /// Use the improved max approximator of Li et al. 2023 (IPC Toolkit's
-    /// `IMPROVED_MAX_APPROX`). Not supported yet: building with it fails.
+    /// Use the improved max approximator of Li et al. 2023, as IPC Toolkit 1.6.1's
+    /// `IMPROVED_MAX_APPROX` builds it: correction terms of lower-dimensional collisions
+    /// (some with negative weights) are added so that features shared by several candidates
+    /// are not counted several times; see [`Collisions::from_candidates`]. Supported for
+    /// triangle surfaces (with codimensional vertices) in 3D and polylines in 2D.
     pub use_improved_max_approximator: bool,
 }
 
@@ -50,25 +53,29 @@ pub struct Collisions {
     dmin: f64,
 }
 
-/// A candidate resolved to the type of its closest features, before merging.
-enum Resolved {
+/// A candidate (or an improved-max-approximator correction term) resolved to the type of its
+/// closest features, before merging.
+pub(super) enum Resolved {
     VertexVertex([usize; 2], f64),
     EdgeVertex(EdgeVertexCollision),
     EdgeEdge(EdgeEdgeCollision),
+    /// A correction term of the improved max approximator carried by a nearly parallel
+    /// edge pair: the edge `edge0_id` against one vertex (`dtype`) of edge `edge1_id`.
+    EdgeEdgeCorrection(EdgeEdgeCollision),
     FaceVertex(FaceVertexCollision),
 }
 
 /// What each candidate needs: positions, the mesh, the activity threshold and the options.
-struct Context<'a> {
-    mesh: &'a CollisionMesh,
-    vertices: &'a [f64],
+pub(super) struct Context<'a> {
+    pub(super) mesh: &'a CollisionMesh,
+    pub(super) vertices: &'a [f64],
     /// $(\hat d + d_{min})^2$: a pair is active below it.
-    active_below: f64,
-    area_weighting: bool,
+    pub(super) active_below: f64,
+    pub(super) area_weighting: bool,
 }
 
 impl Context<'_> {
-    fn edge_vertex(&self, edge_id: usize, vertex_id: usize, weight: f64) -> Resolved {
+    pub(super) fn edge_vertex(&self, edge_id: usize, vertex_id: usize, weight: f64) -> Resolved {
         let [e0, e1] = self.mesh.edges()[edge_id];
         Resolved::EdgeVertex(EdgeVertexCollision { edge_id, vertex_id, vertex_ids: [vertex_id, e0, e1], weight })
     }
@@ -246,6 +253,15 @@ impl Collisions {
             });
         }
 
+        let improved = options.use_improved_max_approximator;
+        if improved && (!candidates.ev.is_empty() && mesh.dim() == 3 || !candidates.vv.is_empty() && mesh.dim() == 2) {
+            return Err(Error::OutOfRange {
+                name: "use_improved_max_approximator".into(),
+                reason: "the improved max approximator supports face-vertex, edge-edge and codimensional vertex-vertex \
+                         candidates in 3D and edge-vertex candidates in 2D, not codimensional edges (3D) or vertices (2D)"
+                    .into(),
+            });
+        }
         let context = Context {
             mesh,
             vertices,
@@ -262,6 +278,14 @@ impl Collisions {
             resolved.par_extend(candidates.ee.par_iter().filter_map(|c| context.edge_edge_candidate(c)));
             resolved.par_extend(candidates.fv.par_iter().filter_map(|c| context.face_vertex_candidate(c)));
         }
+        if improved {
+            if mesh.dim() == 2 {
+                resolved.extend(context.edge_vertex_corrections(&candidates.ev));
+            } else {
+                resolved.extend(context.face_vertex_corrections(&candidates.fv));
+                resolved.extend(context.edge_edge_corrections(&candidates.ee));
+            }
+        }
 
         let mut collisions = Collisions {
             options,
@@ -273,29 +297,37 @@ impl Collisions {
         };
         let mut vv_raw = Vec::new();
         let mut ev_raw = Vec::new();
+        let mut ee_raw = Vec::new();
         for r in resolved {
             match r {
                 Resolved::VertexVertex([a, b], weight) => vv_raw.push(([a.min(b), a.max(b)], weight)),
                 Resolved::EdgeVertex(c) => ev_raw.push(c),
+                Resolved::EdgeEdge(c) if improved => ee_raw.push((0u8, c)),
                 Resolved::EdgeEdge(c) => collisions.ee.push(c),
+                // A correction not met by a candidate's collision takes the orientation with
+                // the smaller edge first when both orientations meet, as ipctk does.
+                Resolved::EdgeEdgeCorrection(c) => ee_raw.push((1 + u8::from(c.edge0_id > c.edge1_id), c)),
                 Resolved::FaceVertex(c) => collisions.fv.push(c),
             }
         }
-        // The same closest features reached from several candidates are one collision
-        // whose weight is the sum of theirs.
+        // The same closest features reached from several candidates (or correction terms)
+        // are one collision whose weight is the sum of theirs; terms that cancel (to
+        // rounding, with area weighting) leave no collision.
         vv_raw.par_sort_by_key(|&(ids, _)| ids);
-        for (ids, weight) in vv_raw {
-            match collisions.vv.last_mut() {
-                Some(last) if last.vertex_ids == ids => last.weight += weight,
-                _ => collisions.vv.push(VertexVertexCollision { vertex_ids: ids, weight }),
-            }
-        }
+        collisions.vv = merge(vv_raw, |(ids, _)| *ids, |(_, w)| w, |(ids, weight)| VertexVertexCollision {
+            vertex_ids: ids,
+            weight,
+        });
         ev_raw.par_sort_by_key(|c| (c.edge_id, c.vertex_id));
-        for c in ev_raw {
-            match collisions.ev.last_mut() {
-                Some(last) if (last.edge_id, last.vertex_id) == (c.edge_id, c.vertex_id) => last.weight += c.weight,
-                _ => collisions.ev.push(c),
-            }
+        collisions.ev = merge(ev_raw, |c| (c.edge_id, c.vertex_id), |c| &mut c.weight, |c| c);
+        if improved {
+            // ipctk 1.6.1 keys edge-edge collisions by the unordered edge pair and the
+            // distance type without swapping the type with the edges, so a correction
+            // "edge b against vertex i of edge a" merges with "edge a against vertex i of
+            // edge b"; replicated so that the potentials agree.
+            let key = |c: &EdgeEdgeCollision| (c.edge0_id.min(c.edge1_id), c.edge0_id.max(c.edge1_id), c.dtype as u8);
+            ee_raw.par_sort_by_key(|(priority, c)| (key(c), *priority));
+            collisions.ee = merge(ee_raw, |(_, c)| key(c), |(_, c)| &mut c.weight, |(_, c)| c);
         }
         collisions.pv = plane_vertex_collisions(mesh, vertices, &context);
         Ok(collisions)
@@ -406,6 +438,43 @@ impl Collisions {
     }
 }
 
+/// Merges runs of equal `key` in `sorted` by summing weights (the first item of a run is
+/// kept otherwise) and drops merged weights that cancel to rounding: $|w| \le 10^{-12}
+/// \sum_i |w_i|$.
+fn merge<T, K: PartialEq, C>(
+    sorted: Vec<T>,
+    key: impl Fn(&T) -> K,
+    weight: impl Fn(&mut T) -> &mut f64,
+    finish: impl Fn(T) -> C,
+) -> Vec<C> {
+    let mut out = Vec::new();
+    let mut keep = |mut item: T, magnitude: f64| {
+        if weight(&mut item).abs() > 1e-12 * magnitude {
+            out.push(finish(item));
+        }
+    };
+    let mut current: Option<(T, f64)> = None;
+    for mut item in sorted {
+        match current.as_mut() {
+            Some((first, magnitude)) if key(first) == key(&item) => {
+                let w = *weight(&mut item);
+                *weight(first) += w;
+                *magnitude += w.abs();
+            }
+            _ => {
+                let magnitude = weight(&mut item).abs();
+                if let Some((done, m)) = current.replace((item, magnitude)) {
+                    keep(done, m);
+                }
+            }
+        }
+    }
+    if let Some((done, m)) = current {
+        keep(done, m);
+    }
+    out
+}
+
 fn mesh_sizes(mesh: &CollisionMesh) -> [usize; 4] {
     [mesh.num_vertices(), mesh.num_edges(), mesh.num_faces(), mesh.planes().len()]
 }
@@ -422,12 +491,7 @@ fn check_build_arguments(
     if !(dmin >= 0.0 && dmin.is_finite()) {
         return Err(Error::OutOfRange { name: "dmin".into(), reason: format!("must be finite and >= 0, got {dmin}") });
     }
-    if options.use_improved_max_approximator {
-        return Err(Error::OutOfRange {
-            name: "use_improved_max_approximator".into(),
-            reason: "the improved max approximator is not supported yet".into(),
-        });
-    }
+    let _ = options;
     Ok(())
 }
 

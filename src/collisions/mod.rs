@@ -13,6 +13,7 @@ mod collision_set;
 mod edge_edge_collision;
 mod edge_vertex_collision;
 mod face_vertex_collision;
+mod improved_max_approximator;
 mod plane_vertex_collision;
 mod vertex_vertex_collision;
 
