@@ -214,11 +214,226 @@ fn bad_input_is_an_error_naming_the_argument() {
     let c = Collisions::build(&case.mesh, &case.vertices, 0.1, 0.0, method).unwrap();
     let other = sphere();
     assert_eq!(name(c.compute_minimum_distance(&other.mesh, &other.vertices).unwrap_err()), "mesh");
+    // The improved max approximator has no rule (pinned against ipctk) for codimensional
+    // edges in 3D.
     let options = CollisionSetOptions { use_improved_max_approximator: true, ..Default::default() };
-    let e = Collisions::build_with_options(&case.mesh, &case.vertices, 0.1, 0.0, method, options).unwrap_err();
+    let mut codim = diffipc::candidates::Candidates::new();
+    codim.ev.push(diffipc::candidates::EdgeVertexCandidate { edge_id: 0, vertex_id: 200 });
+    let e = Collisions::from_candidates(&codim, &case.mesh, &case.vertices, 0.1, 0.0, options).unwrap_err();
     assert_eq!(name(e), "use_improved_max_approximator");
     let mut candidates = diffipc::candidates::Candidates::new();
     candidates.fv.push(diffipc::candidates::FaceVertexCandidate { face_id: 10_000, vertex_id: 0 });
     let e = Collisions::from_candidates(&candidates, &case.mesh, &case.vertices, 0.1, 0.0, Default::default()).unwrap_err();
     assert_eq!(name(e), "candidates.fv");
+}
+
+// The improved max approximator (ipctk `collision_set_type = IMPROVED_MAX_APPROX`).
+//
+// Reference values were measured with ipctk 1.6.1 run single-threaded
+// (`ipctk.set_num_threads(1)`) with `broad_phase=ipctk.HashGrid()`: ipctk merges edge-edge
+// correction terms by (unordered edge pair, distance type), so its result depends on the
+// orientation of its edge-edge candidates and, with several threads, on thread timing (its
+// value on the bunny varies by ~1e-4 relative from run to run). HashGrid orders each
+// candidate's edges as diffipc's broad phases do (smaller id first); ipctk's default broad
+// phase (LBVH) does not, and gives values ~1e-3 different on the bunny. With area weighting
+// ipctk also keeps terms that cancel to rounding (|w| ~ 1e-17); the counts below leave them
+// out, as diffipc drops them.
+
+pub fn improved(case: &Case, dmin: f64, area_weighting: bool) -> Collisions {
+    let options = CollisionSetOptions { use_area_weighting: area_weighting, use_improved_max_approximator: true };
+    Collisions::build_with_options(&case.mesh, &case.vertices, case.dhat, dmin, BroadPhaseMethod::default(), options)
+        .unwrap()
+}
+
+#[test]
+fn improved_max_approximator_counts_equal_ipctk() {
+    // [vv, ev, ee, fv] for (dmin, area weighting) = (0, no), (0, yes), (dmin, no), (dmin, yes).
+    let table = [
+        (bunny(), [[9, 947, 6462, 1317], [9, 1152, 6554, 1317], [9, 960, 6525, 1326], [9, 1167, 6615, 1326]]),
+        (two_cubes(), [[104, 116, 261, 42], [104, 141, 252, 42], [104, 116, 261, 42], [104, 141, 252, 42]]),
+        (sphere(), [[310, 1580, 10365, 360], [274, 2080, 10527, 360], [310, 1580, 10396, 360], [274, 2088, 10562, 360]]),
+    ];
+    for (case, expected) in table {
+        let got = [
+            counts(&improved(&case, 0.0, false)),
+            counts(&improved(&case, 0.0, true)),
+            counts(&improved(&case, case.dmin, false)),
+            counts(&improved(&case, case.dmin, true)),
+        ];
+        assert_eq!(got, expected);
+    }
+}
+
+#[test]
+fn improved_max_approximator_gives_integer_weights_without_area_weighting() {
+    let case = bunny();
+    let c = improved(&case, 0.0, false);
+    let weights = c.vv().iter().map(|x| x.weight).chain(c.ev().iter().map(|x| x.weight)).chain(c.ee().iter().map(|x| x.weight));
+    let mut negative = 0;
+    for w in weights {
+        assert!(w == w.round() && w != 0.0, "{w}");
+        negative += usize::from(w < 0.0);
+    }
+    assert!(negative > 0);
+    assert!(c.fv().iter().all(|x| x.weight == 1.0));
+}
+
+/// A closed fan of `k` triangles around vertex 0 at the origin in the plane y = 0, rim
+/// radius 1, and one free vertex at `p`; the edges in ipctk's `edges(faces)` order.
+pub fn fan(k: usize, p: [f64; 3]) -> (CollisionMesh, Vec<f64>) {
+    let mut rest = vec![0.0; 3];
+    for i in 0..k {
+        let angle = 2.0 * std::f64::consts::PI * i as f64 / k as f64;
+        rest.extend([angle.cos(), 0.0, angle.sin()]);
+    }
+    rest.extend(p);
+    let faces: Vec<[usize; 3]> = (0..k).map(|i| [0, 1 + i, 1 + (i + 1) % k]).collect();
+    let mesh = CollisionMesh::new(rest.clone(), 3, edges(&faces), faces).unwrap();
+    (mesh, rest)
+}
+
+fn improved_options(area_weighting: bool) -> CollisionSetOptions {
+    CollisionSetOptions { use_area_weighting: area_weighting, use_improved_max_approximator: true }
+}
+
+#[test]
+fn improved_point_above_a_closed_fan_vertex_counts_the_vertex_once() {
+    // ipctk: vv (0, 6) weight 6 (five demoted face-vertex pairs plus the interior vertex) and
+    // an edge-vertex collision of weight -1 on each of the five spokes; with area weighting
+    // (the free vertex has area 1) 1.5 and -0.25.
+    let (mesh, x) = fan(5, [0.0, 0.01, 0.0]);
+    let spokes = [0, 1, 3, 5, 7];
+    assert_eq!(mesh.edges(), [[0, 1], [0, 2], [1, 2], [0, 3], [2, 3], [0, 4], [3, 4], [0, 5], [1, 5], [4, 5]]);
+    for (area_weighting, vv, ev) in [(false, 6.0, -1.0), (true, 1.5, -0.25)] {
+        let c = Collisions::build_with_options(&mesh, &x, 0.1, 0.0, BroadPhaseMethod::BruteForce, improved_options(area_weighting))
+            .unwrap();
+        assert_eq!(counts(&c), [1, 5, 0, 0]);
+        assert_eq!((c.vv()[0].vertex_ids, c.vv()[0].weight), ([0, 6], vv));
+        for (collision, edge) in c.ev().iter().zip(spokes) {
+            assert_eq!((collision.edge_id, collision.vertex_id, collision.weight), (edge, 6, ev));
+        }
+        // ipctk's barrier potential (dhat 0.1): one vertex-vertex barrier (times 1/4 with
+        // area weighting), where the plain IPC sum counts it five times.
+        let b = diffipc::potentials::BarrierPotential::new(0.1).unwrap();
+        let expected = if area_weighting { 1.12838182482173353e-04 } else { 4.51352729928693414e-04 };
+        let value = b.value(&c, &mesh, &x).unwrap();
+        assert!((value - expected).abs() <= 1e-12 * expected, "{value} vs {expected}");
+    }
+}
+
+#[test]
+fn improved_point_above_an_open_fan_subtracts_interior_spokes_only() {
+    // Three triangles of a fan opened at one side (angles 2 pi i / 4.5): ipctk gives vv (0, 5)
+    // weight 4 and -1 on the two interior spokes, none on the boundary spokes.
+    let mut rest = vec![0.0; 3];
+    for i in 0..4 {
+        let angle = 2.0 * std::f64::consts::PI * i as f64 / 4.5;
+        rest.extend([angle.cos(), 0.0, angle.sin()]);
+    }
+    rest.extend([0.0, 0.01, 0.0]);
+    let faces = vec![[0, 1, 2], [0, 2, 3], [0, 3, 4]];
+    let mesh = CollisionMesh::new(rest.clone(), 3, edges(&faces), faces).unwrap();
+    let c = Collisions::build_with_options(&mesh, &rest, 0.1, 0.0, BroadPhaseMethod::BruteForce, improved_options(false)).unwrap();
+    let ev: Vec<_> = c.ev().iter().map(|x| (mesh.edges()[x.edge_id], x.vertex_id, x.weight)).collect();
+    assert_eq!(ev, [([0, 2], 5, -1.0), ([0, 3], 5, -1.0)]);
+    assert_eq!((c.vv().len(), c.vv()[0].vertex_ids, c.vv()[0].weight), (1, [0, 5], 4.0));
+}
+
+/// Two cones, tip to tip: a 5-triangle cone pointing up with its tip at the origin and a
+/// 4-triangle cone pointing down with its tip at (0.001, 0.01, 0.002).
+pub fn cones() -> (CollisionMesh, Vec<f64>) {
+    let mut rest = vec![0.0; 3];
+    for i in 0..5 {
+        let angle = 2.0 * std::f64::consts::PI * i as f64 / 5.0;
+        rest.extend([angle.cos(), -0.5, angle.sin()]);
+    }
+    let tip = [0.001, 0.01, 0.002];
+    rest.extend(tip);
+    for i in 0..4 {
+        let angle = 2.0 * std::f64::consts::PI * i as f64 / 4.0 + 0.4;
+        rest.extend([tip[0] + angle.cos(), tip[1] + 0.5, tip[2] + angle.sin()]);
+    }
+    let mut faces: Vec<[usize; 3]> = (0..5).map(|i| [0, 1 + i, 1 + (i + 1) % 5]).collect();
+    faces.extend((0..4).map(|i| [6, 7 + (i + 1) % 4, 7 + i]));
+    let mesh = CollisionMesh::new(rest.clone(), 3, edges(&faces), faces).unwrap();
+    (mesh, rest)
+}
+
+#[test]
+fn improved_cone_tips_give_one_negative_vertex_vertex_collision() {
+    // ipctk: the only collision is vv (0, 6) of weight -9 (plain IPC: 4 + 5 + 20 = 29 copies;
+    // the approximator is not exact for edge-edge near two vertices, as in ipctk).
+    let (mesh, x) = cones();
+    let c = Collisions::build_with_options(&mesh, &x, 0.1, 0.0, BroadPhaseMethod::default(), improved_options(false)).unwrap();
+    assert_eq!(counts(&c), [1, 0, 0, 0]);
+    assert_eq!((c.vv()[0].vertex_ids, c.vv()[0].weight), ([0, 6], -9.0));
+}
+
+/// A closed fan of four triangles and a triangle whose edge (5, 6) runs just above the fan,
+/// over vertex 0, nearly parallel to the spokes along x (mollified edge-edge pairs).
+pub fn nearly_parallel_edge_over_a_fan() -> (CollisionMesh, Vec<f64>) {
+    let (fan_mesh, mut rest) = fan(4, [-0.3, 0.01, 0.0001]);
+    rest.extend([2.0, 0.01, 0.01, 1.0, 2.0, 0.0001]);
+    let mut faces = fan_mesh.faces().to_vec();
+    faces.push([5, 6, 7]);
+    let mesh = CollisionMesh::new(rest.clone(), 3, edges(&faces), faces).unwrap();
+    (mesh, rest)
+}
+
+#[test]
+fn improved_nearly_parallel_edges_keep_their_mollifier() {
+    use diffipc::distance::EdgeEdgeDistanceType::*;
+    // ipctk (edges [0,1] [0,2] [1,2] [0,3] [2,3] [0,4] [1,4] [3,4] [5,6] [5,7] [6,7]): ee (0, 8,
+    // EA0_EB) 1, (1, 8, EA_EB) 1, (2, 8, EA_EB) 1, (3, 8, EA_EB0) -1, (8, 0, EA_EB0) -1,
+    // (8, 0, EA_EB1) -1; ev (3; 5) 1, (8; 0) 1, (8; 1) 1; fv (1; 5) 1.
+    let (mesh, x) = nearly_parallel_edge_over_a_fan();
+    assert_eq!(mesh.edges(), [[0, 1], [0, 2], [1, 2], [0, 3], [2, 3], [0, 4], [1, 4], [3, 4], [5, 6], [5, 7], [6, 7]]);
+    let c = Collisions::build_with_options(&mesh, &x, 0.1, 0.0, BroadPhaseMethod::default(), improved_options(false)).unwrap();
+    let mut ee: Vec<_> = c
+        .ee()
+        .iter()
+        .map(|x| {
+            let (a, b) = if x.dtype == EA_EB { (x.edge0_id.min(x.edge1_id), x.edge0_id.max(x.edge1_id)) } else { (x.edge0_id, x.edge1_id) };
+            (a, b, x.dtype, x.weight)
+        })
+        .collect();
+    ee.sort_by_key(|&(a, b, d, _)| (a, b, d as u8));
+    assert_eq!(
+        ee,
+        [
+            (0, 8, EA0_EB, 1.0),
+            (1, 8, EA_EB, 1.0),
+            (2, 8, EA_EB, 1.0),
+            (3, 8, EA_EB0, -1.0),
+            (8, 0, EA_EB0, -1.0),
+            (8, 0, EA_EB1, -1.0)
+        ]
+    );
+    assert!(c.ee().iter().all(|x| x.eps_x > 0.0));
+    let ev: Vec<_> = c.ev().iter().map(|x| (x.edge_id, x.vertex_id, x.weight)).collect();
+    assert_eq!(ev, [(3, 5, 1.0), (8, 0, 1.0), (8, 1, 1.0)]);
+    assert_eq!((c.fv().len(), c.fv()[0].face_id, c.fv()[0].vertex_id, c.fv()[0].weight), (1, 1, 5, 1.0));
+    assert!(c.vv().is_empty());
+}
+
+/// 2D: a vertex of three edges (a star at (0, 0)) and a free edge from (0.01, 0.02).
+pub fn star_2d() -> (CollisionMesh, Vec<f64>) {
+    let rest = vec![-1.0, 0.0, 0.0, 0.0, 1.2, 0.0, 0.0, -1.0, 0.01, 0.02, 3.0, 3.0];
+    let mesh = CollisionMesh::new(rest.clone(), 2, vec![[0, 1], [1, 2], [1, 3], [4, 5]], vec![]).unwrap();
+    (mesh, rest)
+}
+
+#[test]
+fn improved_two_dimensional_star_counts_the_shared_vertex_once() {
+    // ipctk: vv (1, 4) 1 and ev (1; 4) 1 (plain IPC: vv weight 3); with area weighting
+    // 0.8 = a_1 / 2 and 1.0553583514617204 = a_4 / 2.
+    let (mesh, x) = star_2d();
+    for (area_weighting, vv, ev) in [(false, 1.0, 1.0), (true, 0.8000000000000003, 1.0553583514617204)] {
+        let c = Collisions::build_with_options(&mesh, &x, 0.1, 0.0, BroadPhaseMethod::default(), improved_options(area_weighting))
+            .unwrap();
+        assert_eq!(counts(&c), [1, 1, 0, 0]);
+        assert_eq!(c.vv()[0].vertex_ids, [1, 4]);
+        assert_eq!((c.ev()[0].edge_id, c.ev()[0].vertex_id), (1, 4));
+        assert!((c.vv()[0].weight - vv).abs() < 1e-15 && (c.ev()[0].weight - ev).abs() < 1e-15);
+    }
 }
