@@ -11,7 +11,7 @@ use diffipc::potentials::BarrierPotential;
 use diffipc::scalar::Derivatives;
 use faer::sparse::SparseColMat;
 
-use crate::collisions::{Case, bunny, sphere, two_cubes};
+use crate::collisions::{Case, bunny, cones, improved, nearly_parallel_edge_over_a_fan, sphere, star_2d, two_cubes};
 
 /// ipctk `BarrierPotential(dhat, 1.0)`: value, |gradient|, |Hessian|_F (none projection).
 /// Measured on the same arrays; the full gradient and Hessian were also compared entrywise
@@ -56,10 +56,14 @@ fn close(got: f64, expected: f64, what: &str) {
 }
 
 fn check_case(case: &Case, table: &[Expected]) {
+    check_case_with(case, table, false);
+}
+
+fn check_case_with(case: &Case, table: &[Expected], use_improved_max_approximator: bool) {
     let b = BarrierPotential::new(case.dhat).unwrap();
     for expected in table {
         let dmin = if expected.dmin { case.dmin } else { 0.0 };
-        let options = CollisionSetOptions { use_area_weighting: expected.area_weighting, ..Default::default() };
+        let options = CollisionSetOptions { use_area_weighting: expected.area_weighting, use_improved_max_approximator };
         let c = Collisions::build_with_options(&case.mesh, &case.vertices, case.dhat, dmin, BroadPhaseMethod::default(), options)
             .unwrap();
         let what = format!("dmin {dmin}, area weighting {}", expected.area_weighting);
@@ -231,4 +235,126 @@ fn bad_input_is_an_error_naming_the_argument() {
     assert_eq!(name(b.with_stiffness(-1.0).value(&c, &case.mesh, &case.vertices).unwrap_err()), "stiffness");
     let bad_dhat = BarrierPotential { dhat: -1.0, ..b };
     assert_eq!(name(bad_dhat.gradient(&c, &case.mesh, &case.vertices).unwrap_err()), "dhat");
+}
+
+// The improved max approximator: ipctk 1.6.1 `BarrierPotential(dhat, 1.0)` on
+// `NormalCollisions` with `collision_set_type = IMPROVED_MAX_APPROX`, built single-threaded
+// with `broad_phase=ipctk.HashGrid()` (see tests/collisions.rs for why); the gradient and
+// Hessian were also compared entrywise (relative errors <= 2e-14).
+
+const BUNNY_IMPROVED: [Expected; 4] = [
+    e(false, false, 7.26030143303316109e-09, 1.87697756871922069e-06, 1.27891195299736967e-02),
+    e(false, true, 9.21646043521823918e-13, 2.35262544799347477e-10, 1.41435725725388438e-06),
+    e(true, false, 7.66592155065593066e-09, 1.96205610784257495e-06, 1.36644380197314345e-02),
+    e(true, true, 9.75432913593196606e-13, 2.46081889401986245e-10, 1.50498668431952769e-06),
+];
+const TWO_CUBES_IMPROVED: [Expected; 4] = [
+    e(false, false, 1.94582399522726032e-02, 4.12736280747036277e-01, 1.07887619351514772e+02),
+    e(false, true, 2.39950850959159932e-02, 3.33570780895355246e-01, 5.74235692984212207e+01),
+    e(true, false, 1.99190262457001194e-02, 4.39777804343662426e-01, 1.17976074372560802e+02),
+    e(true, true, 2.51934606128078678e-02, 3.50356830526142304e-01, 6.09657739149042044e+01),
+];
+const SPHERE_IMPROVED: [Expected; 4] = [
+    e(false, false, -4.04388246718823695e-10, 4.80753007351201581e-07, 5.05589725699445193e-03),
+    e(false, true, 2.95578240827660444e-13, 1.47262138313315334e-10, 8.55424650005448698e-07),
+    e(true, false, -4.40282835013894895e-10, 5.06464291925024563e-07, 5.27347420848327947e-03),
+    e(true, true, 3.15617075888703887e-13, 1.54147530259170021e-10, 8.88713620635401366e-07),
+];
+
+#[test]
+fn improved_tutorial_bunny_equals_ipctk() {
+    check_case_with(&bunny(), &BUNNY_IMPROVED, true);
+}
+
+#[test]
+fn improved_two_cubes_equal_ipctk() {
+    check_case_with(&two_cubes(), &TWO_CUBES_IMPROVED, true);
+}
+
+#[test]
+fn improved_generated_sphere_equals_ipctk() {
+    check_case_with(&sphere(), &SPHERE_IMPROVED, true);
+}
+
+fn improved_set(mesh: &CollisionMesh, x: &[f64], dhat: f64, dmin: f64, area_weighting: bool) -> Collisions {
+    let options = CollisionSetOptions { use_area_weighting: area_weighting, use_improved_max_approximator: true };
+    Collisions::build_with_options(mesh, x, dhat, dmin, BroadPhaseMethod::default(), options).unwrap()
+}
+
+#[test]
+fn improved_hand_made_cases_equal_ipctk() {
+    let (cone_mesh, cone_x) = cones();
+    let (parallel_mesh, parallel_x) = nearly_parallel_edge_over_a_fan();
+    let (star_mesh, star_x) = star_2d();
+    // (mesh, positions, dmin, area weighting, value, |gradient|, |Hessian|_F), dhat 0.1.
+    let table = [
+        (&cone_mesh, &cone_x, 0.0, false, -4.01507854403208853e-03, 2.66754666785173344e-01, 6.17722710037654892e+01),
+        (&parallel_mesh, &parallel_x, 0.0, false, 2.64371518504653326e-03, 1.30177858557410958e-01, 1.65967426396872320e+01),
+        (&parallel_mesh, &parallel_x, 0.002, true, 6.63101842043395330e-04, 3.43137356924723552e-02, 4.46441582128164249e+00),
+        (&star_mesh, &star_x, 0.0, false, 5.67016433708101382e-04, 3.06362910538092933e-02, 1.87734690250832070e+00),
+        (&star_mesh, &star_x, 0.0, true, 5.29365609484599249e-04, 2.86250856345263045e-02, 1.70871993933765021e+00),
+    ];
+    let b = BarrierPotential::new(0.1).unwrap();
+    for (mesh, x, dmin, area_weighting, value, gradient_norm, hessian_norm) in table {
+        let c = improved_set(mesh, x, 0.1, dmin, area_weighting);
+        let what = format!("{}D, dmin {dmin}, area weighting {area_weighting}", mesh.dim());
+        close(b.value(&c, mesh, x).unwrap(), value, &format!("value, {what}"));
+        let g = b.gradient(&c, mesh, x).unwrap();
+        close(g.iter().map(|v| v * v).sum::<f64>().sqrt(), gradient_norm, &format!("gradient, {what}"));
+        let h = b.hessian(&c, mesh, x, PSDProjectionMethod::None).unwrap();
+        close(frobenius(&h), hessian_norm, &format!("hessian, {what}"));
+    }
+}
+
+#[test]
+fn improved_assembled_gradient_and_hessian_match_finite_differences() {
+    // Negative weights and mollified correction terms, with thickness and area weighting.
+    let (mesh, x) = nearly_parallel_edge_over_a_fan();
+    let c = improved_set(&mesh, &x, 0.1, 0.002, true);
+    assert!(c.ee().iter().any(|x| x.weight < 0.0));
+    let b = BarrierPotential::new(0.1).unwrap();
+    let value = |y: &[f64]| b.value(&c, &mesh, y).unwrap();
+    let g = b.gradient(&c, &mesh, &x).unwrap();
+    let dense = b.hessian(&c, &mesh, &x, PSDProjectionMethod::None).unwrap().to_dense();
+    let step = 1e-7;
+    let g_scale = g.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let h_scale = dense.norm_max();
+    for i in 0..x.len() {
+        let (mut plus, mut minus) = (x.clone(), x.clone());
+        plus[i] += step;
+        minus[i] -= step;
+        let fd = (value(&plus) - value(&minus)) / (2.0 * step);
+        assert!((fd - g[i]).abs() <= 1e-6 * g_scale, "gradient {i}: {fd} vs {}", g[i]);
+        let (gp, gm) = (b.gradient(&c, &mesh, &plus).unwrap(), b.gradient(&c, &mesh, &minus).unwrap());
+        for j in 0..x.len() {
+            let fd = (gp[j] - gm[j]) / (2.0 * step);
+            assert!((fd - dense[(j, i)]).abs() <= 1e-6 * h_scale, "hessian ({j}, {i}): {fd} vs {}", dense[(j, i)]);
+        }
+    }
+}
+
+#[test]
+fn improved_autodiff_assembly_equals_handwritten() {
+    let (parallel_mesh, parallel_x) = nearly_parallel_edge_over_a_fan();
+    let (star_mesh, star_x) = star_2d();
+    let cubes = two_cubes();
+    let sets = [
+        (&parallel_mesh, &parallel_x, improved_set(&parallel_mesh, &parallel_x, 0.1, 0.002, true), 0.1),
+        (&star_mesh, &star_x, improved_set(&star_mesh, &star_x, 0.1, 0.0, false), 0.1),
+        (&cubes.mesh, &cubes.vertices, improved(&cubes, cubes.dmin, true), cubes.dhat),
+    ];
+    for (mesh, x, c, dhat) in &sets {
+        let hand = BarrierPotential::new(*dhat).unwrap();
+        let auto = hand.with_derivatives(Derivatives::Autodiff);
+        let value = hand.value(c, mesh, x).unwrap();
+        assert!((auto.value(c, mesh, x).unwrap() - value).abs() <= 1e-14 * value.abs());
+        let (gh, ga) = (hand.gradient(c, mesh, x).unwrap(), auto.gradient(c, mesh, x).unwrap());
+        let g_scale = gh.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(gh.iter().zip(&ga).all(|(a, b)| (a - b).abs() <= 1e-10 * g_scale));
+        for psd in [PSDProjectionMethod::None, PSDProjectionMethod::Clamp] {
+            let hh = hand.hessian(c, mesh, x, psd).unwrap().to_dense();
+            let ha = auto.hessian(c, mesh, x, psd).unwrap().to_dense();
+            assert!((&hh - &ha).norm_max() <= 1e-9 * hh.norm_max(), "{psd:?}");
+        }
+    }
 }
