@@ -230,6 +230,16 @@ impl Collisions {
     /// The collisions among `candidates` (of `mesh`) at `vertices`: each candidate within
     /// $\hat d + d_{min}$ becomes the collision of its closest features; duplicates merge by
     /// summing weights. Plane-vertex pairs come from [`CollisionMesh::planes`].
+    ///
+    /// With `options.use_improved_max_approximator`, correction terms are added as IPC
+    /// Toolkit 1.6.1 does (per face-vertex candidate minus its edges, per edge-edge candidate
+    /// minus its four edge-vertex sub-pairs, per 2D edge-vertex candidate minus its
+    /// endpoints, each distinct lower-dimensional pair added back once, plus interior
+    /// vertices), so collisions may have negative weights, and terms that cancel leave no
+    /// collision. Edge-edge terms merge by (unordered edge pair, distance type), as ipctk does;
+    /// the result then depends on each edge-edge candidate's edge order, and equals ipctk's
+    /// for candidates ordered smaller edge first (diffipc's broad phases, ipctk's HashGrid).
+    /// Fails for 3D edge-vertex or 2D vertex-vertex (codimensional) candidates.
     pub fn from_candidates(
         candidates: &Candidates,
         mesh: &CollisionMesh,

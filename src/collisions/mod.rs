@@ -7,6 +7,8 @@
 //! the candidates with $s < (\hat d + d_{min})^2$, where $s$ is the squared distance; a
 //! candidate whose closest features are lower-dimensional becomes that collision type and
 //! duplicates merge by summing their weights, as in IPC Toolkit 1.6.1.
+//! [`CollisionSetOptions::use_improved_max_approximator`] adds the correction terms of the
+//! improved max approximator (Li et al. 2023), some with negative weights.
 
 mod collision_distance;
 mod collision_set;
