@@ -70,7 +70,12 @@ fn check<const N: usize, C: CollisionStencil<N>>(
     if fraction > 1e-3 && (s - dmin * dmin) / s.sqrt() > 1e-2 * x.amax() {
         prop_assert!(check.gradient_autodiff_vs_finite_difference <= 1e-3, "{check:?}");
     }
-    prop_assert!(check.hessian_autodiff_vs_finite_difference <= 1e-4, "{check:?}");
+    // Just below ŝ the barrier's tail is flat to fourth order (clamped log squared:
+    // (s - ŝ)² ln²(s/ŝ)), so its Hessian is itself of the size of the differences' rounding;
+    // there the handwritten-vs-autodiff checks above carry the proof.
+    if fraction < 1.0 - 1e-3 {
+        prop_assert!(check.hessian_autodiff_vs_finite_difference <= 1e-4, "{check:?}");
+    }
     let distance = check_at_best_step(&CollisionDistance(collision), x, &options);
     prop_assert!(distance.gradient_handwritten_vs_autodiff <= 1e-8, "{distance:?}");
     prop_assert!(distance.hessian_handwritten_vs_autodiff <= 1e-8, "{distance:?}");

@@ -41,7 +41,7 @@ pub fn edge_edge_cross_squarednorm_gradient(
 /// Hessian of [`edge_edge_cross_squarednorm`] with respect to (ea0, ea1, eb0, eb1).
 ///
 /// $\partial_{uu} = 2(|v|^2 I - v v^T)$, $\partial_{vv} = 2(|u|^2 I - u u^T)$,
-/// $\partial_{uv} = 2(u v^T - (u \cdot v) I - [c]_\times)$, mapped through $u$, $v$.
+/// $\partial_{uv} = 2(u v^T - (u \cdot v) I - \lbrack c \rbrack_\times)$, mapped through $u$, $v$.
 pub fn edge_edge_cross_squarednorm_hessian(
     ea0: &Vector3<f64>,
     ea1: &Vector3<f64>,
