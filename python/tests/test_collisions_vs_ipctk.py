@@ -128,3 +128,40 @@ def test_bad_input_raises_value_error():
         diffipc.BarrierPotential(dhat)(c, other, other_V)
     with pytest.raises(TypeError):
         c.build(mesh, V)
+
+
+@pytest.fixture
+def single_threaded_ipctk():
+    threads = ipctk.get_num_threads()
+    ipctk.set_num_threads(1)
+    yield
+    ipctk.set_num_threads(threads)
+
+
+@pytest.mark.parametrize("case", CASES, ids=[c[0] for c in CASES])
+@pytest.mark.parametrize("area", [False, True], ids=["unweighted", "area-weighted"])
+def test_improved_max_approximator_equals_ipctk(case, area, single_threaded_ipctk):
+    """Against ipctk run single-threaded with its HashGrid: ipctk merges edge-edge correction
+    terms by (edge pair, type) without orienting the type, so its multi-threaded result
+    depends on insertion order (run to run ~1e-4 on the bunny); single-threaded with a broad
+    phase that orders pairs (smaller edge first), like diffipc's, it is deterministic."""
+    _, rest, F, V, dhat, dmin = case
+    E = ipctk.edges(F)
+    ours_mesh, theirs_mesh = diffipc.CollisionMesh(rest, E, F), ipctk.CollisionMesh(rest, E, F)
+    ours = diffipc.Collisions(use_area_weighting=area, use_improved_max_approximator=True)
+    theirs = ipctk.NormalCollisions()
+    theirs.use_area_weighting = area
+    theirs.collision_set_type = ipctk.NormalCollisions.CollisionSetType.IMPROVED_MAX_APPROX
+    ours.build(ours_mesh, V, dhat, dmin)
+    theirs.build(theirs_mesh, V, dhat, dmin, broad_phase=ipctk.HashGrid())
+    if area:
+        # Area-weighted correction terms that cancel (|w| <= 1e-12 of the weights summed)
+        # are dropped by diffipc; ipctk keeps their ~1e-17 residues as collisions.
+        assert all(a <= b for a, b in zip(counts(ours), counts(theirs)))
+    else:
+        assert counts(ours) == counts(theirs)
+    B, Bt = diffipc.BarrierPotential(dhat), ipctk.BarrierPotential(dhat, 1.0)
+    assert B(ours, ours_mesh, V) == pytest.approx(Bt(theirs, theirs_mesh, V), rel=1e-10)
+    assert rel(B.gradient(ours, ours_mesh, V), Bt.gradient(theirs, theirs_mesh, V)) < 1e-10
+    H, Ht = B.hessian(ours, ours_mesh, V), Bt.hessian(theirs, theirs_mesh, V)
+    assert scipy.sparse.linalg.norm(H - Ht) <= 1e-10 * scipy.sparse.linalg.norm(Ht)
