@@ -232,3 +232,57 @@ fn bad_input_is_an_error_naming_the_argument() {
     let bad_dhat = BarrierPotential { dhat: -1.0, ..b };
     assert_eq!(name(bad_dhat.gradient(&c, &case.mesh, &case.vertices).unwrap_err()), "dhat");
 }
+
+/// A bare list of vertex ids, to assemble arbitrary local matrices.
+struct Ids([usize; 3]);
+
+impl diffipc::collisions::Stencil for Ids {
+    fn vertex_ids(&self) -> &[usize] {
+        &self.0
+    }
+}
+
+#[test]
+fn direct_sparse_assembly_equals_summed_triplets() {
+    use diffipc::potentials::assembly::{HessianAssembly, HessianPattern};
+    use faer::sparse::Triplet;
+    use nalgebra::{SMatrix, SVector};
+    // Overlapping stencils, one listed twice, one repeating a vertex; vertex 5 and 7 in none.
+    let stencils = [Ids([0, 3, 1]), Ids([3, 4, 6]), Ids([0, 3, 1]), Ids([6, 6, 2]), Ids([4, 0, 8])];
+    let (dim, num_vertices) = (2, 9);
+    let vertices: Vec<f64> = (0..num_vertices * dim).map(|k| (k as f64 * 0.37).sin()).collect();
+    let local = |s: &Ids, x: &SVector<f64, 6>| {
+        SMatrix::<f64, 6, 6>::from_fn(|i, j| x[i] * x[j] + (s.0[0] + 3 * i + 5 * j) as f64 * 0.01 - 0.2)
+    };
+    let ids: Vec<&[usize]> = stencils.iter().map(|s| &s.0[..]).collect();
+    let mut assembly = HessianAssembly::new(HessianPattern::new(num_vertices, dim, &ids));
+    assembly.add_local_hessians::<6, _>(&stencils[..2], &vertices, local, PSDProjectionMethod::None);
+    assembly.add_local_hessians::<6, _>(&stencils[2..], &vertices, local, PSDProjectionMethod::None);
+    let direct = assembly.into_sparse();
+    let mut triplets = Vec::new();
+    for s in &stencils {
+        let x = SVector::<f64, 6>::from_fn(|i, _| vertices[s.0[i / dim] * dim + i % dim]);
+        let h = local(s, &x);
+        for j in 0..6 {
+            for i in 0..6 {
+                triplets.push(Triplet::new(s.0[i / dim] * dim + i % dim, s.0[j / dim] * dim + j % dim, h[(i, j)]));
+            }
+        }
+    }
+    let summed = SparseColMat::try_new_from_triplets(num_vertices * dim, num_vertices * dim, &triplets).unwrap();
+    assert_eq!(direct.symbolic().col_ptr(), summed.symbolic().col_ptr());
+    assert_eq!(direct.symbolic().row_idx(), summed.symbolic().row_idx());
+    for (a, b) in direct.val().iter().zip(summed.val()) {
+        assert!((a - b).abs() <= 1e-15 * b.abs().max(1.0), "{a} vs {b}");
+    }
+}
+
+#[test]
+fn empty_collision_set_has_a_zero_hessian() {
+    let case = two_cubes();
+    let h = BarrierPotential::new(case.dhat)
+        .unwrap()
+        .hessian(&Collisions::default(), &case.mesh, &case.vertices, PSDProjectionMethod::Clamp)
+        .unwrap();
+    assert_eq!((h.nrows(), h.ncols(), h.val().len()), (case.mesh.ndof(), case.mesh.ndof(), 0));
+}

@@ -35,18 +35,24 @@ impl From<Derivatives> for CoreDerivatives {
 }
 
 /// A faer sparse matrix as a scipy.sparse.csc_matrix (copies the three arrays once).
+///
+/// The indices go out as int32 when they fit, scipy's own choice, so that scipy neither
+/// scans them for their range nor converts them again.
 pub fn to_scipy_csc<'py>(py: Python<'py>, matrix: &SparseColMat<usize, f64>) -> PyResult<Bound<'py, PyAny>> {
     let m = matrix.as_ref();
     let symbolic = m.symbolic();
-    let indptr: Vec<i64> = symbolic.col_ptr().iter().map(|&p| p as i64).collect();
-    let indices: Vec<i32> = symbolic.row_idx().iter().map(|&i| i as i32).collect();
     let data = PyArray1::from_slice(py, m.val());
-    let sparse = py.import("scipy.sparse")?;
     let shape = (m.nrows(), m.ncols());
-    sparse.call_method1(
-        "csc_matrix",
-        ((data, PyArray1::from_vec(py, indices), PyArray1::from_vec(py, indptr)), shape),
-    )
+    let fits_i32 = m.nrows().max(m.ncols()).max(m.val().len()) <= i32::MAX as usize;
+    let (indices, indptr) = if fits_i32 {
+        let indices = PyArray1::from_iter(py, symbolic.row_idx().iter().map(|&i| i as i32)).into_any();
+        (indices, PyArray1::from_iter(py, symbolic.col_ptr().iter().map(|&p| p as i32)).into_any())
+    } else {
+        let indices = PyArray1::from_iter(py, symbolic.row_idx().iter().map(|&i| i as i64)).into_any();
+        (indices, PyArray1::from_iter(py, symbolic.col_ptr().iter().map(|&p| p as i64)).into_any())
+    };
+    let sparse = py.import("scipy.sparse")?;
+    sparse.call_method1("csc_matrix", ((data, indices, indptr), shape))
 }
 
 /// The barrier potential $B(x) = \kappa \sum_k w_k m_k(x)\, b(d_k(x) - d_{min}^2, \hat s)$ over a

@@ -2,9 +2,11 @@
 //!
 //! Each routine evaluates a local function on every stencil's row-flattened positions
 //! (gathered from the flat row-major `vertices`), then scatters the results by the
-//! stencil's vertex ids. The local results are computed in parallel into one buffer per call.
+//! stencil's vertex ids. The local results are computed in parallel into one buffer per call
+//! (per chunk of stencils for Hessians); Hessians are summed straight into a compressed
+//! sparse column matrix whose pattern is built first from the stencils' vertex ids.
 
-use faer::sparse::Triplet;
+use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 use nalgebra::{SMatrix, SVector};
 use rayon::prelude::*;
 
@@ -40,30 +42,153 @@ pub fn add_local_gradients<const N: usize, S: Stencil>(
     }
 }
 
-/// Appends the entries of every `local(stencil_k, x_k)` (a Hessian over the stencil),
-/// projected by `psd` first, to `triplets` as (row, column, value) of the global matrix;
-/// duplicates are meant to be summed when the sparse matrix is formed.
-pub fn push_local_hessians<const N: usize, S: Stencil>(
-    stencils: &[S],
-    vertices: &[f64],
-    local: impl Fn(&S, &SVector<f64, N>) -> SMatrix<f64, N, N> + Sync,
-    psd: PSDProjectionMethod,
-    triplets: &mut Vec<Triplet<usize, usize, f64>>,
-) {
-    let start = triplets.len();
-    triplets.resize(start + stencils.len() * N * N, Triplet::new(0, 0, 0.0));
-    triplets[start..].par_chunks_mut(N * N).zip(stencils.par_iter()).for_each(|(chunk, s)| {
-        let mut hessian = local(s, &s.gather::<N>(vertices));
-        if psd != PSDProjectionMethod::None {
-            hessian = project_to_psd(&hessian, psd);
-        }
-        let ids = s.vertex_ids();
-        let dim = N / ids.len();
-        let global = |i: usize| ids[i / dim] * dim + i % dim;
-        for j in 0..N {
-            for i in 0..N {
-                chunk[j * N + i] = Triplet::new(global(i), global(j), hessian[(i, j)]);
+/// The sparsity pattern of a sum of local Hessians over stencils of mesh vertices: vertex
+/// `a` couples to vertex `b` when some stencil holds both, which fills a `dim x dim` block.
+///
+/// Stored by vertex columns: `rows[column_starts[b]..column_starts[b + 1]]` are the
+/// distinct vertices coupled to `b`, ascending. The scalar (dof) pattern follows from it,
+/// so building it costs one entry per vertex pair of a stencil, not one per matrix entry.
+#[derive(Clone, Debug)]
+pub struct HessianPattern {
+    dim: usize,
+    column_starts: Vec<usize>,
+    rows: Vec<usize>,
+}
+
+impl HessianPattern {
+    /// The pattern of `stencils` (lists of vertex ids below `num_vertices`) for `dim`
+    /// coordinates per vertex.
+    pub fn new(num_vertices: usize, dim: usize, stencils: &[&[usize]]) -> Self {
+        // A counting sort of the (row, column) vertex pairs by column, then each short
+        // column sorted and deduplicated in place.
+        let mut starts = vec![0usize; num_vertices + 1];
+        for ids in stencils {
+            for &b in *ids {
+                starts[b + 1] += ids.len();
             }
         }
-    });
+        for b in 0..num_vertices {
+            starts[b + 1] += starts[b];
+        }
+        let mut next = starts.clone();
+        let mut rows = vec![0usize; starts[num_vertices]];
+        for ids in stencils {
+            for &b in *ids {
+                rows[next[b]..next[b] + ids.len()].copy_from_slice(ids);
+                next[b] += ids.len();
+            }
+        }
+        let mut column_starts = vec![0usize; num_vertices + 1];
+        let mut kept = 0;
+        for b in 0..num_vertices {
+            rows[starts[b]..starts[b + 1]].sort_unstable();
+            for k in starts[b]..starts[b + 1] {
+                if k == starts[b] || rows[k] != rows[k - 1] {
+                    rows[kept] = rows[k];
+                    kept += 1;
+                }
+            }
+            column_starts[b + 1] = kept;
+        }
+        rows.truncate(kept);
+        Self { dim, column_starts, rows }
+    }
+
+    /// The number of rows (and columns) of the scalar matrix.
+    pub fn ndof(&self) -> usize {
+        (self.column_starts.len() - 1) * self.dim
+    }
+
+    /// The stored entries of the scalar matrix.
+    pub fn nnz(&self) -> usize {
+        self.rows.len() * self.dim * self.dim
+    }
+
+    /// Where the `dim x dim` block of vertices (`a`, `b`) starts in the column-major values,
+    /// and the stride between its columns: column `b`·dim + `c` holds, for each vertex
+    /// coupled to `b` in ascending order, its `dim` rows.
+    fn block(&self, a: usize, b: usize) -> (usize, usize) {
+        let (start, end) = (self.column_starts[b], self.column_starts[b + 1]);
+        let slot = self.rows[start..end].binary_search(&a).expect("the stencil was in the pattern");
+        (self.dim * (self.dim * start + slot), self.dim * (end - start))
+    }
+}
+
+/// A sparse Hessian summed from local Hessians on a fixed [`HessianPattern`].
+#[derive(Clone, Debug)]
+pub struct HessianAssembly {
+    pattern: HessianPattern,
+    values: Vec<f64>,
+}
+
+/// Stencils whose local Hessians are computed (in parallel) before being scattered: bounds
+/// the buffer of local matrices.
+const CHUNK: usize = 4096;
+
+impl HessianAssembly {
+    /// The zero matrix on `pattern`.
+    pub fn new(pattern: HessianPattern) -> Self {
+        let values = vec![0.0; pattern.nnz()];
+        Self { pattern, values }
+    }
+
+    /// Adds every `local(stencil_k, x_k)` (a Hessian over the stencil, positions gathered
+    /// from the flat row-major `vertices`), projected by `psd` first. Every stencil must be
+    /// one the pattern was built from.
+    pub fn add_local_hessians<const N: usize, S: Stencil>(
+        &mut self,
+        stencils: &[S],
+        vertices: &[f64],
+        local: impl Fn(&S, &SVector<f64, N>) -> SMatrix<f64, N, N> + Sync,
+        psd: PSDProjectionMethod,
+    ) {
+        let mut hessians: Vec<SMatrix<f64, N, N>> = Vec::with_capacity(CHUNK.min(stencils.len()));
+        for chunk in stencils.chunks(CHUNK) {
+            chunk
+                .par_iter()
+                .with_min_len(64)
+                .map(|s| {
+                    let hessian = local(s, &s.gather::<N>(vertices));
+                    if psd == PSDProjectionMethod::None { hessian } else { project_to_psd(&hessian, psd) }
+                })
+                .collect_into_vec(&mut hessians);
+            for (s, hessian) in chunk.iter().zip(&hessians) {
+                self.scatter(s.vertex_ids(), hessian);
+            }
+        }
+    }
+
+    fn scatter<const N: usize>(&mut self, ids: &[usize], hessian: &SMatrix<f64, N, N>) {
+        let dim = self.pattern.dim;
+        for (kb, &b) in ids.iter().enumerate() {
+            for (ka, &a) in ids.iter().enumerate() {
+                let (first, stride) = self.pattern.block(a, b);
+                for c in 0..dim {
+                    let local = &hessian.as_slice()[(kb * dim + c) * N + ka * dim..][..dim];
+                    let global = &mut self.values[first + c * stride..][..dim];
+                    for (g, l) in global.iter_mut().zip(local) {
+                        *g += l;
+                    }
+                }
+            }
+        }
+    }
+
+    /// The assembled `ndof x ndof` matrix.
+    pub fn into_sparse(self) -> SparseColMat<usize, f64> {
+        let HessianPattern { dim, column_starts, rows } = self.pattern;
+        let ndof = (column_starts.len() - 1) * dim;
+        let mut column_pointers = Vec::with_capacity(ndof + 1);
+        let mut row_indices = Vec::with_capacity(self.values.len());
+        column_pointers.push(0);
+        for b in 0..column_starts.len() - 1 {
+            let coupled = &rows[column_starts[b]..column_starts[b + 1]];
+            for _ in 0..dim {
+                row_indices.extend(coupled.iter().flat_map(|a| a * dim..(a + 1) * dim));
+                column_pointers.push(row_indices.len());
+            }
+        }
+        let symbolic = SymbolicSparseColMat::new_checked(ndof, ndof, column_pointers, None, row_indices);
+        SparseColMat::new(symbolic, self.values)
+    }
 }

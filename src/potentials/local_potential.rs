@@ -1,11 +1,11 @@
 //! A potential given by one energy per collision, and its sums over a collision set.
 
-use faer::sparse::{SparseColMat, Triplet};
+use faer::sparse::SparseColMat;
 use nalgebra::{SMatrix, SVector};
 
-use super::assembly::{add_local_gradients, push_local_hessians, sum_local_values};
+use super::assembly::{HessianAssembly, HessianPattern, add_local_gradients, sum_local_values};
 use crate::collisions::{
-    CollisionStencil, Collisions, EdgeEdgeCollision, EdgeVertexCollision, FaceVertexCollision, PlaneVertexCollision,
+    CollisionStencil, Collisions, Stencil, EdgeEdgeCollision, EdgeVertexCollision, FaceVertexCollision, PlaneVertexCollision,
     VertexVertexCollision,
 };
 use crate::error::{Error, Result};
@@ -92,16 +92,16 @@ pub fn collision_set_hessian<P: LocalPotential>(
     psd: PSDProjectionMethod,
 ) -> Result<SparseColMat<usize, f64>> {
     let ndof = check_ndof(collisions, vertices)?;
-    let mut capacity = 0;
-    for_each_list!(collisions, |list, N| {
-        capacity += list.len() * N * N;
+    if collisions.dim() == 0 {
+        return Ok(SparseColMat::try_new_from_triplets(ndof, ndof, &[]).expect("an empty matrix forms"));
+    }
+    let mut stencils: Vec<&[usize]> = Vec::with_capacity(collisions.len());
+    for_each_list!(collisions, |list, _N| {
+        stencils.extend(list.iter().map(|c| c.vertex_ids()));
     });
-    let mut triplets: Vec<Triplet<usize, usize, f64>> = Vec::with_capacity(capacity);
+    let mut hessian = HessianAssembly::new(HessianPattern::new(ndof / collisions.dim(), collisions.dim(), &stencils));
     for_each_list!(collisions, |list, N| {
-        push_local_hessians::<N, _>(list, vertices, |c, x| potential.local_hessian(c, x), psd, &mut triplets);
+        hessian.add_local_hessians::<N, _>(list, vertices, |c, x| potential.local_hessian(c, x), psd);
     });
-    SparseColMat::try_new_from_triplets(ndof, ndof, &triplets).map_err(|e| Error::OutOfRange {
-        name: "hessian".into(),
-        reason: format!("could not form the sparse matrix: {e:?}"),
-    })
+    Ok(hessian.into_sparse())
 }
