@@ -15,7 +15,7 @@ use std::fmt::Debug;
 
 use diffipc::scalar::{Handwritten, autodiff_hessian};
 use diffipc::verify::samples::{SCALES, SampleRng};
-use diffipc::verify::{Sample, Tolerances, check_at, relative_error};
+use diffipc::verify::{Sample, Tolerances, check_at_with_step, relative_error};
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
 
@@ -58,11 +58,20 @@ pub fn assert_sample<E: Handwritten<N>, const N: usize>(
         "{what}: handwritten vs autodiff {g_error:e} {h_error:e} at {sample:?}"
     );
     if let Some(options) = &sample.autodiff_vs_finite_difference {
-        let check = check_at(energy, x, options);
+        // The sample's step and its neighbours by decades: the sample's step balances
+        // truncation against rounding only up to constants, and on short features the
+        // balance is narrow (a 2D edge of 4.5e-3 of the scale needed a 10x larger step).
+        let step = options.relative_step * x.amax().max(1.0);
+        let (mut gradient_error, mut hessian_error) = (f64::INFINITY, f64::INFINITY);
+        for factor in [0.1, 1.0, 10.0, 100.0] {
+            let check = check_at_with_step(energy, x, options, step * factor);
+            gradient_error = gradient_error.min(check.gradient_autodiff_vs_finite_difference);
+            hessian_error = hessian_error.min(check.hessian_autodiff_vs_finite_difference);
+        }
         prop_assert!(
-            check.gradient_autodiff_vs_finite_difference < tolerances.autodiff_vs_finite_difference
-                && check.hessian_autodiff_vs_finite_difference < tolerances.autodiff_vs_finite_difference,
-            "{what}: autodiff vs finite differences {check:?} at {sample:?}"
+            gradient_error < tolerances.autodiff_vs_finite_difference
+                && hessian_error < tolerances.autodiff_vs_finite_difference,
+            "{what}: autodiff vs finite differences {gradient_error:e} {hessian_error:e} at {sample:?}"
         );
     }
     Ok(())

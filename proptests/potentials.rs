@@ -67,12 +67,13 @@ fn check<const N: usize, C: CollisionStencil<N>>(
     // argument is tiny against ŝ or varies over lengths tiny against the coordinates (s - dmin²
     // over |∇s| ~ √s); the value differences are then only a coarse check, and the
     // Hessian (differences of the exact gradient) is compared with finite differences.
-    if fraction > 1e-3 && (s - dmin * dmin) / s.sqrt() > 1e-2 * x.amax() {
+    if fraction > 1e-3 && fraction < 1.0 - 1e-3 && (s - dmin * dmin) / s.sqrt() > 1e-2 * x.amax() {
         prop_assert!(check.gradient_autodiff_vs_finite_difference <= 1e-3, "{check:?}");
     }
     // Just below ŝ the barrier's tail is flat to fourth order (clamped log squared:
     // (s - ŝ)² ln²(s/ŝ)), so its Hessian is itself of the size of the differences' rounding;
-    // there the handwritten-vs-autodiff checks above carry the proof.
+    // there the handwritten-vs-autodiff checks above carry the proof (and the gradient's
+    // differences, above, are skipped for the same reason).
     if fraction < 1.0 - 1e-3 {
         prop_assert!(check.hessian_autodiff_vs_finite_difference <= 1e-4, "{check:?}");
     }
