@@ -8,6 +8,7 @@
 mod barrier;
 mod distance_edge_edge;
 mod distance_point;
+mod friction;
 mod mesh;
 mod potentials;
 

@@ -12,6 +12,7 @@ pub mod candidates;
 pub mod collisions;
 pub mod distance;
 pub mod error;
+pub mod friction;
 pub mod linalg;
 pub mod mesh;
 pub mod potentials;

@@ -5,6 +5,7 @@ mod broad_phase;
 mod collisions;
 mod distance_edge_edge;
 mod distance_point;
+mod friction;
 mod linalg;
 mod mesh;
 mod potentials;
