@@ -89,3 +89,201 @@ proptest! {
         prop_assert!((got - quotient).abs() <= 1e-6 * quotient.abs() + 1e-12 / (eps_v * eps_v * y), "{got:e} vs {quotient:e}");
     }
 }
+
+mod kernels {
+    //! Tangent bases and closest points: handwritten Jacobians vs autodiff (num-dual's
+    //! `jacobian`) on uniform, nearly degenerate and exactly degenerate stencils at coordinate
+    //! scales 1e-4 to 1e3, autodiff vs central differences on uniform ones; never NaN.
+
+    use diffipc::friction::*;
+    use nalgebra::{SMatrix, SVector, Vector2, Vector3};
+    use num_dual::DualSVec64;
+    use proptest::prelude::*;
+
+    use crate::cases;
+
+    type Dual12 = DualSVec64<12>;
+    type Dual6 = DualSVec64<6>;
+
+    /// How a stencil of 4 points `(x0, x1, x2, x3)` is made hard.
+    #[derive(Clone, Copy, Debug)]
+    enum Hard {
+        Uniform,
+        /// x3 - x2 nearly parallel to x1 - x0.
+        NearlyParallel,
+        /// x0 nearly on the line of (x1, x2).
+        NearlyCollinear,
+        /// x3 nearly on the line of (x1, x2): a sliver triangle.
+        Sliver,
+        /// x1 = x0, x2 = x1, x3 on (x1, x2): every fallback.
+        Coincident,
+        ExactlyParallel,
+        ExactlyCollinear,
+    }
+
+    /// A hard stencil and the handwritten-vs-autodiff tolerance it allows: 1e-8, or 1e-6 when the
+/// stencil is within 1e-5 (relative) of degenerate, where both sides lose digits to the
+/// conditioning (derivatives grow like 1 / sine of the angle, or worse).
+fn stencil() -> impl Strategy<Value = (Hard, [f64; 12], f64)> {
+        let hard = prop::sample::select(vec![
+            Hard::Uniform,
+            Hard::NearlyParallel,
+            Hard::NearlyCollinear,
+            Hard::Sliver,
+            Hard::Coincident,
+            Hard::ExactlyParallel,
+            Hard::ExactlyCollinear,
+        ]);
+        let scale = prop::sample::select(vec![1e-4, 1e-2, 1.0, 1e3]);
+        (hard, scale, prop::array::uniform12(-1.0f64..1.0), -0.5f64..1.5, -9.0f64..-4.0, 0usize..3).prop_map(
+            |(hard, scale, mut x, t, exponent, which)| {
+                let tiny = 10f64.powf(exponent);
+                let point = |x: &[f64; 12], i: usize| Vector3::new(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+                let set = |x: &mut [f64; 12], i: usize, v: Vector3<f64>| x[3 * i..3 * i + 3].copy_from_slice(v.as_slice());
+                let bump = Vector3::new(0.3, -0.7, 0.2).normalize() * tiny;
+                match hard {
+                    Hard::Uniform => {}
+                    Hard::NearlyParallel | Hard::ExactlyParallel => {
+                        let eps = if matches!(hard, Hard::NearlyParallel) { bump } else { Vector3::zeros() };
+                        let v = point(&x, 2) + (point(&x, 1) - point(&x, 0)) * t + eps;
+                        set(&mut x, 3, v);
+                    }
+                    Hard::NearlyCollinear | Hard::ExactlyCollinear => {
+                        let eps = if matches!(hard, Hard::NearlyCollinear) { bump } else { Vector3::zeros() };
+                        let v = point(&x, 1) + (point(&x, 2) - point(&x, 1)) * t + eps;
+                        set(&mut x, 0, v);
+                    }
+                    Hard::Sliver => {
+                        let v = point(&x, 1) + (point(&x, 2) - point(&x, 1)) * t + bump;
+                        set(&mut x, 3, v);
+                    }
+                    Hard::Coincident => {
+                        let v = point(&x, which);
+                        set(&mut x, which + 1, v);
+                    }
+                }
+                let nearly = matches!(hard, Hard::NearlyParallel | Hard::NearlyCollinear | Hard::Sliver);
+                let tolerance = if nearly && tiny < 1e-5 { 1e-6 } else { 1e-8 };
+                (hard, x.map(|v| v * scale), tolerance)
+            },
+        )
+    }
+
+    fn split<D: diffipc::scalar::Scalar>(x: &SVector<D, 12>) -> [Vector3<D>; 4] {
+        std::array::from_fn(|i| x.fixed_rows::<3>(3 * i).into_owned())
+    }
+
+    fn split_2d<D: diffipc::scalar::Scalar>(x: &SVector<D, 6>) -> [Vector2<D>; 3] {
+        std::array::from_fn(|i| x.fixed_rows::<2>(2 * i).into_owned())
+    }
+
+    fn flatten<D: diffipc::scalar::Scalar, const R: usize, const C: usize, const M: usize>(
+        m: &SMatrix<D, R, C>,
+    ) -> SVector<D, M> {
+        SVector::from_column_slice(m.as_slice())
+    }
+
+    /// Central differences of `f` at `x` with step `h`, one column per input.
+    fn finite_difference<const M: usize, const N: usize>(
+        f: impl Fn(&SVector<f64, N>) -> SVector<f64, M>,
+        x: &SVector<f64, N>,
+        h: f64,
+    ) -> SMatrix<f64, M, N> {
+        let mut jacobian = SMatrix::<f64, M, N>::zeros();
+        for j in 0..N {
+            let (mut up, mut down) = (*x, *x);
+            up[j] += h;
+            down[j] -= h;
+            jacobian.set_column(j, &((f(&up) - f(&down)) / (2.0 * h)));
+        }
+        jacobian
+    }
+
+    /// Handwritten == autodiff to `tolerance` (floor 1e-10 / scale: derivatives of unit vectors and
+    /// coordinates scale like 1 / length), and, for uniform stencils, autodiff == central
+    /// differences to 1e-5; value and Jacobian finite.
+    fn check<const M: usize, const N: usize>(
+        hard: Hard,
+        x: &SVector<f64, N>,
+        value: impl Fn(&SVector<f64, N>) -> SVector<f64, M>,
+        dual: impl FnOnce(SVector<DualSVec64<N>, N>) -> SVector<DualSVec64<N>, M>,
+        handwritten: SMatrix<f64, M, N>,
+        tolerance: f64,
+        what: &str,
+    ) -> Result<(), TestCaseError> {
+        let scale = x.amax();
+        let (v, autodiff) = num_dual::jacobian(dual, x);
+        prop_assert!(v.iter().chain(handwritten.iter()).all(|v| v.is_finite()), "{what}: not finite at {x:?}");
+        prop_assert!((v - value(x)).amax() <= 1e-14 * v.amax().max(1.0), "{what}: f64 and dual values differ");
+        let floor = 1e-10 / scale;
+        let error = (handwritten - autodiff).amax() / autodiff.amax().max(floor);
+        prop_assert!(error <= tolerance, "{what}: handwritten vs autodiff {error:e} ({hard:?}) at {x:?}\n{handwritten}\n{autodiff}");
+        if matches!(hard, Hard::Uniform) {
+            let fd = finite_difference(&value, x, 1e-6 * scale);
+            let error = (fd - autodiff).amax() / fd.amax().max(1e-5 / scale);
+            prop_assert!(error <= 1e-5, "{what}: autodiff vs finite differences {error:e} at {x:?}");
+        }
+        Ok(())
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(cases(64)))]
+
+        #[test]
+        fn tangent_basis_jacobians((hard, x, tolerance) in stencil()) {
+            let x = SVector::<f64, 12>::from(x);
+            let [a, b, c, d] = split(&x);
+            let x6 = x.fixed_rows::<6>(0).into_owned();
+            let x9 = x.fixed_rows::<9>(0).into_owned();
+            check(hard, &x6, |x| { let [p0, p1, ..] = split_pp(x); flatten(&point_point_tangent_basis(&p0, &p1)) },
+                |x: SVector<Dual6, 6>| { let [p0, p1, ..] = split_pp(&x); flatten(&point_point_tangent_basis(&p0, &p1)) },
+                point_point_tangent_basis_jacobian(&a, &b), tolerance, "point-point basis")?;
+            check(hard, &x9, |x| { let [p, e0, e1] = split_pe(x); flatten(&point_edge_tangent_basis(&p, &e0, &e1)) },
+                |x: SVector<DualSVec64<9>, 9>| { let [p, e0, e1] = split_pe(&x); flatten(&point_edge_tangent_basis(&p, &e0, &e1)) },
+                point_edge_tangent_basis_jacobian(&a, &b, &c), tolerance, "point-edge basis")?;
+            check(hard, &x, |x| { let [a, b, c, d] = split(x); flatten(&edge_edge_tangent_basis(&a, &b, &c, &d)) },
+                |x: SVector<Dual12, 12>| { let [a, b, c, d] = split(&x); flatten(&edge_edge_tangent_basis(&a, &b, &c, &d)) },
+                edge_edge_tangent_basis_jacobian(&a, &b, &c, &d), tolerance, "edge-edge basis")?;
+            check(hard, &x, |x| { let [a, b, c, d] = split(x); flatten(&point_triangle_tangent_basis(&a, &b, &c, &d)) },
+                |x: SVector<Dual12, 12>| { let [a, b, c, d] = split(&x); flatten(&point_triangle_tangent_basis(&a, &b, &c, &d)) },
+                point_triangle_tangent_basis_jacobian(&a, &b, &c, &d), tolerance, "point-triangle basis")?;
+            let [q0, q1, q2] = split_2d(&x6);
+            let x4 = x.fixed_rows::<4>(0).into_owned();
+            check(hard, &x4, |x| flatten(&point_point_tangent_basis_2d(&x.fixed_rows::<2>(0).into_owned(), &x.fixed_rows::<2>(2).into_owned())),
+                |x: SVector<DualSVec64<4>, 4>| flatten(&point_point_tangent_basis_2d(&x.fixed_rows::<2>(0).into_owned(), &x.fixed_rows::<2>(2).into_owned())),
+                point_point_tangent_basis_2d_jacobian(&q0, &q1), tolerance, "2D point-point basis")?;
+            check(hard, &x6, |x| { let [p, e0, e1] = split_2d(x); flatten(&point_edge_tangent_basis_2d(&p, &e0, &e1)) },
+                |x: SVector<Dual6, 6>| { let [p, e0, e1] = split_2d(&x); flatten(&point_edge_tangent_basis_2d(&p, &e0, &e1)) },
+                point_edge_tangent_basis_2d_jacobian(&q0, &q1, &q2), tolerance, "2D point-edge basis")?;
+        }
+
+        #[test]
+        fn closest_point_jacobians((hard, x, tolerance) in stencil()) {
+            let x = SVector::<f64, 12>::from(x);
+            let [a, b, c, d] = split(&x);
+            let x9 = x.fixed_rows::<9>(0).into_owned();
+            let x6 = x.fixed_rows::<6>(0).into_owned();
+            let [q0, q1, q2] = split_2d(&x6);
+            check(hard, &x9, |x| { let [p, e0, e1] = split_pe(x); SVector::<f64, 1>::new(point_edge_closest_point(&p, &e0, &e1)) },
+                |x: SVector<DualSVec64<9>, 9>| { let [p, e0, e1] = split_pe(&x); SVector::from_element(point_edge_closest_point(&p, &e0, &e1)) },
+                point_edge_closest_point_jacobian::<3, 9>(&a, &b, &c).transpose(), tolerance, "point-edge closest point")?;
+            check(hard, &x6, |x| { let [p, e0, e1] = split_2d(x); SVector::<f64, 1>::new(point_edge_closest_point(&p, &e0, &e1)) },
+                |x: SVector<Dual6, 6>| { let [p, e0, e1] = split_2d(&x); SVector::from_element(point_edge_closest_point(&p, &e0, &e1)) },
+                point_edge_closest_point_jacobian::<2, 6>(&q0, &q1, &q2).transpose(), tolerance, "2D point-edge closest point")?;
+            check(hard, &x, |x| { let [a, b, c, d] = split(x); edge_edge_closest_point(&a, &b, &c, &d) },
+                |x: SVector<Dual12, 12>| { let [a, b, c, d] = split(&x); edge_edge_closest_point(&a, &b, &c, &d) },
+                edge_edge_closest_point_jacobian(&a, &b, &c, &d), tolerance, "edge-edge closest point")?;
+            check(hard, &x, |x| { let [a, b, c, d] = split(x); point_triangle_closest_point(&a, &b, &c, &d) },
+                |x: SVector<Dual12, 12>| { let [a, b, c, d] = split(&x); point_triangle_closest_point(&a, &b, &c, &d) },
+                point_triangle_closest_point_jacobian(&a, &b, &c, &d), tolerance, "point-triangle closest point")?;
+        }
+    }
+
+    fn split_pp<D: diffipc::scalar::Scalar>(x: &SVector<D, 6>) -> [Vector3<D>; 2] {
+        std::array::from_fn(|i| x.fixed_rows::<3>(3 * i).into_owned())
+    }
+
+    fn split_pe<D: diffipc::scalar::Scalar>(x: &SVector<D, 9>) -> [Vector3<D>; 3] {
+        std::array::from_fn(|i| x.fixed_rows::<3>(3 * i).into_owned())
+    }
+}

@@ -6,6 +6,7 @@ mod collisions;
 mod distance_edge_edge;
 mod distance_point;
 mod friction;
+mod friction_kernels;
 mod linalg;
 mod mesh;
 mod potentials;

@@ -18,3 +18,32 @@ pub use smooth_mu::{
     SmoothMu, SmoothMuMollifier, smooth_mu, smooth_mu_derivative, smooth_mu_f0, smooth_mu_f1, smooth_mu_f1_over_x,
     smooth_mu_f2, smooth_mu_f2_x_minus_mu_f1_over_x3, smooth_mu_second_derivative,
 };
+
+mod edge_edge_closest_point;
+mod edge_edge_tangent_basis;
+mod frames;
+mod point_edge_closest_point;
+mod point_edge_tangent_basis;
+mod point_point_tangent_basis;
+mod point_triangle_closest_point;
+mod point_triangle_tangent_basis;
+mod relative_velocity;
+
+pub use edge_edge_closest_point::{edge_edge_closest_point, edge_edge_closest_point_jacobian};
+pub use edge_edge_tangent_basis::{edge_edge_tangent_basis, edge_edge_tangent_basis_jacobian};
+pub use point_edge_closest_point::{point_edge_closest_point, point_edge_closest_point_jacobian};
+pub use point_edge_tangent_basis::{
+    point_edge_tangent_basis, point_edge_tangent_basis_2d, point_edge_tangent_basis_2d_jacobian,
+    point_edge_tangent_basis_jacobian,
+};
+pub use point_point_tangent_basis::{
+    point_point_tangent_basis, point_point_tangent_basis_2d, point_point_tangent_basis_2d_jacobian,
+    point_point_tangent_basis_jacobian,
+};
+pub use point_triangle_closest_point::{point_triangle_closest_point, point_triangle_closest_point_jacobian};
+pub use point_triangle_tangent_basis::{point_triangle_tangent_basis, point_triangle_tangent_basis_jacobian};
+pub use relative_velocity::{
+    edge_edge_relative_velocity, edge_edge_relative_velocity_jacobian, point_edge_relative_velocity,
+    point_edge_relative_velocity_jacobian, point_point_relative_velocity, point_point_relative_velocity_jacobian,
+    point_triangle_relative_velocity, point_triangle_relative_velocity_jacobian, relative_velocity_matrix,
+};
