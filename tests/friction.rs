@@ -84,3 +84,126 @@ fn mollifiers_and_mu_blend_equal_ipctk() {
         }
     }
 }
+
+mod tutorial {
+    //! Friction collisions and the friction potential equal ipctk 1.6.1's on the tutorial
+    //! bunny (squashed y *= 0.01, dhat 1e-3, kappa 100, eps_v 1e-3) with one coefficient, with
+    //! static/kinetic coefficients and with per-vertex ones, and on two-cubes-close (dhat 0.1,
+    //! dmin 1e-3, kappa 10, eps_v 1e-2).
+
+    use diffipc::Error;
+    use diffipc::broad_phase::BroadPhaseMethod;
+    use diffipc::collisions::Collisions;
+    use diffipc::friction::{FrictionCoefficients, FrictionCollisions, FrictionPotential};
+    use diffipc::linalg::PSDProjectionMethod;
+    use diffipc::mesh::{CollisionMesh, edges, read_mesh};
+    use diffipc::potentials::BarrierPotential;
+    use diffipc::scalar::Derivatives;
+    use faer::sparse::SparseColMat;
+
+    /// ipctk on the same arrays: `NormalCollisions.build(mesh, X, dhat, dmin)`,
+    /// `TangentialCollisions.build(mesh, X, C, BarrierPotential(dhat, kappa), mu...)`,
+    /// `FrictionPotential(eps_v)` at the velocities `v[k] = scale sin(0.7 k + 0.3)` (flat
+    /// row-major index k): number of friction collisions, sum of normal_force_magnitude,
+    /// sum of mu_s + 2 mu_k, value, |gradient|, |hessian|_F (NONE), |hessian|_F (CLAMP).
+    /// The gradient and Hessian were also compared entrywise (see the commit message).
+    struct Expected {
+        count: usize,
+        normal_force_sum: f64,
+        mu_sum: f64,
+        value: f64,
+        gradient_norm: f64,
+        hessian_norm: f64,
+        clamped_hessian_norm: f64,
+    }
+
+    const fn e(count: usize, normal_force_sum: f64, mu_sum: f64, value: f64, gradient_norm: f64, hessian_norm: f64, clamped_hessian_norm: f64) -> Expected {
+        Expected { count, normal_force_sum, mu_sum, value, gradient_norm, hessian_norm, clamped_hessian_norm }
+    }
+
+    const BUNNY_MU: Expected = e(8191, 0.003968492377165136, 12286.5, 2.7500808472680955e-06, 0.00011269513273037672, 0.16591884143302246, 0.16591884143302246);
+    const BUNNY_STATIC_KINETIC: Expected = e(8191, 0.003968492377165138, 9010.100000001386, 1.6255113783735779e-06, 6.983039583024063e-05, 0.11924531095557099, 0.11949358808006187);
+    const BUNNY_PER_VERTEX: Expected = e(8191, 0.003968492377165162, 6434.61718490734, 1.3146104118892578e-06, 5.693562091284351e-05, 0.09118508910081057, 0.09118508910081057);
+    const CUBES_STATIC_KINETIC: Expected = e(428, 17.88822965961452, 470.80000000000354, 0.1201574622122279, 2.0602738138208543, 374.7312899424218, 376.053259331362);
+
+    pub struct Scene {
+        pub mesh: CollisionMesh,
+        pub vertices: Vec<f64>,
+        pub collisions: Collisions,
+        pub barrier: BarrierPotential,
+        pub velocities: Vec<f64>,
+        pub eps_v: f64,
+    }
+
+    fn scene(name: &str, squash: bool, dhat: f64, dmin: f64, kappa: f64, eps_v: f64, speed: f64) -> Scene {
+        let surface = read_mesh(format!("/work/shared/data/meshes/{name}")).unwrap();
+        let mesh = CollisionMesh::new(surface.vertices.clone(), 3, edges(&surface.faces), surface.faces).unwrap();
+        let mut vertices = surface.vertices;
+        if squash {
+            vertices.iter_mut().skip(1).step_by(3).for_each(|y| *y *= 0.01);
+        }
+        let collisions = Collisions::build(&mesh, &vertices, dhat, dmin, BroadPhaseMethod::default()).unwrap();
+        let velocities = (0..vertices.len()).map(|k| speed * (0.7 * k as f64 + 0.3).sin()).collect();
+        let barrier = BarrierPotential::new(dhat).unwrap().with_stiffness(kappa);
+        Scene { mesh, vertices, collisions, barrier, velocities, eps_v }
+    }
+
+    /// The tutorial bunny.
+    pub fn bunny() -> Scene {
+        scene("bunny.ply", true, 1e-3, 0.0, 100.0, 1e-3, 1e-3)
+    }
+
+    fn cubes() -> Scene {
+        scene("two-cubes-close.ply", false, 0.1, 1e-3, 10.0, 1e-2, 1e-2)
+    }
+
+    fn frobenius(h: &SparseColMat<usize, f64>) -> f64 {
+        h.val().iter().map(|v| v * v).sum::<f64>().sqrt()
+    }
+
+    fn close(got: f64, expected: f64, what: &str) {
+        assert!((got - expected).abs() <= 1e-10 * expected.abs(), "{what}: {got:e} vs ipctk {expected:e}");
+    }
+
+    fn check(scene: &Scene, coefficients: FrictionCoefficients, expected: &Expected) {
+        let friction =
+            FrictionCollisions::build_with_coefficients(&scene.mesh, &scene.vertices, &scene.collisions, &scene.barrier, coefficients)
+                .unwrap();
+        assert_eq!(friction.len(), expected.count);
+        close(friction.iter().map(|c| c.normal_force).sum(), expected.normal_force_sum, "sum of normal forces");
+        close(friction.iter().map(|c| c.mu_s + 2.0 * c.mu_k).sum(), expected.mu_sum, "sum of coefficients");
+        for derivatives in [Derivatives::Handwritten, Derivatives::Autodiff] {
+            let potential = FrictionPotential::new(scene.eps_v).unwrap().with_derivatives(derivatives);
+            let (mesh, v) = (&scene.mesh, &scene.velocities);
+            close(potential.value(&friction, mesh, v).unwrap(), expected.value, "value");
+            let g = potential.gradient(&friction, mesh, v).unwrap();
+            close(g.iter().map(|x| x * x).sum::<f64>().sqrt(), expected.gradient_norm, "gradient norm");
+            let h = potential.hessian(&friction, mesh, v, PSDProjectionMethod::None).unwrap();
+            close(frobenius(&h), expected.hessian_norm, "hessian norm");
+            if derivatives == Derivatives::Handwritten {
+                let h = potential.hessian(&friction, mesh, v, PSDProjectionMethod::Clamp).unwrap();
+                close(frobenius(&h), expected.clamped_hessian_norm, "clamped hessian norm");
+            }
+        }
+    }
+
+    #[test]
+    fn bunny_friction_equals_ipctk() {
+        let bunny = bunny();
+        let friction = FrictionCollisions::build(&bunny.mesh, &bunny.vertices, &bunny.collisions, 1e-3, 100.0, 0.5).unwrap();
+        assert_eq!([friction.vv().len(), friction.ev().len(), friction.ee().len(), friction.fv().len()], [9, 1123, 5742, 1317]);
+        check(&bunny, FrictionCoefficients::Uniform { mu_s: 0.5, mu_k: 0.5 }, &BUNNY_MU);
+        check(&bunny, FrictionCoefficients::Uniform { mu_s: 0.5, mu_k: 0.3 }, &BUNNY_STATIC_KINETIC);
+        let mu_s: Vec<f64> = (0..bunny.mesh.num_vertices()).map(|i| 0.3 + 0.2 * (i as f64).sin()).collect();
+        let mu_k: Vec<f64> = mu_s.iter().map(|m| 0.8 * m).collect();
+        check(&bunny, FrictionCoefficients::PerVertex { mu_s: &mu_s, mu_k: &mu_k }, &BUNNY_PER_VERTEX);
+    }
+
+    #[test]
+    fn two_cubes_friction_equals_ipctk() {
+        check(&cubes(), FrictionCoefficients::Uniform { mu_s: 0.5, mu_k: 0.3 }, &CUBES_STATIC_KINETIC);
+    }
+
+    #[allow(dead_code)]
+    fn _unused(_: Error) {}
+}

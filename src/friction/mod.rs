@@ -47,3 +47,11 @@ pub use relative_velocity::{
     point_edge_relative_velocity_jacobian, point_point_relative_velocity, point_point_relative_velocity_jacobian,
     point_triangle_relative_velocity, point_triangle_relative_velocity_jacobian, relative_velocity_matrix,
 };
+
+mod friction_collision;
+mod friction_collisions;
+mod friction_potential;
+
+pub use friction_collision::{FrictionCollision, FrictionCollisionEnergy, FrictionCollisionKind};
+pub use friction_collisions::{FrictionCoefficients, FrictionCollisions};
+pub use friction_potential::FrictionPotential;

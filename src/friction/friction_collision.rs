@@ -1,0 +1,161 @@
+//! One friction collision: a normal collision's stencil with its lagged normal force,
+//! closest point, tangent basis and friction coefficients.
+
+use nalgebra::{SMatrix, SVector};
+
+use crate::collisions::Stencil;
+use crate::scalar::{Energy, Handwritten, Scalar, constant, re};
+
+use super::smooth_mu::{smooth_mu_f0, smooth_mu_f1_over_x, smooth_mu_f2_x_minus_mu_f1_over_x3};
+
+/// The type of the normal collision a friction collision was built from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum FrictionCollisionKind {
+    /// Stencil `[v0, v1]`.
+    VertexVertex,
+    /// Stencil `[p, e0, e1]`.
+    EdgeVertex,
+    /// Stencil `[ea0, ea1, eb0, eb1]`.
+    EdgeEdge,
+    /// Stencil `[p, t0, t1, t2]`.
+    FaceVertex,
+    /// Stencil `[v]` against a static plane.
+    PlaneVertex,
+}
+
+/// A contact's friction data, fixed at the lagged positions: the relative velocity of its
+/// closest points is $v_{rel} = \sum_i c_i v_i$ (`relative_velocity_weights` $c_i$ over the
+/// stencil's velocities $v_i$) and its tangential part $u = T^T v_{rel}$.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrictionCollision {
+    /// The normal collision type.
+    pub kind: FrictionCollisionKind,
+    /// The stencil's mesh vertex ids (the first `num_vertices` are used).
+    pub vertex_ids: [usize; 4],
+    /// The stencil size: 1 to 4.
+    pub num_vertices: usize,
+    /// The space dimension (2 or 3).
+    pub dim: usize,
+    /// The closest-point coordinates: $(\alpha, 0)$ edge-vertex, $(\alpha, \beta)$ edge-edge,
+    /// $(\beta, \gamma)$ face-vertex, zeros otherwise.
+    pub closest_point: [f64; 2],
+    /// The tangent basis $T$: 3x2 in 3D; in 2D the unit tangent is the top of column 0.
+    pub tangent_basis: SMatrix<f64, 3, 2>,
+    /// The weights $c_i$ of $v_{rel} = \sum_i c_i v_i$.
+    pub relative_velocity_weights: [f64; 4],
+    /// The lagged normal force magnitude $\lambda = -\kappa\, b'(s - d_{min}^2, \hat s)\, 2 \sqrt{s}$.
+    pub normal_force: f64,
+    /// The normal collision's weight $w$.
+    pub weight: f64,
+    /// The static friction coefficient $\mu_s$.
+    pub mu_s: f64,
+    /// The kinetic friction coefficient $\mu_k$.
+    pub mu_k: f64,
+}
+
+impl Stencil for FrictionCollision {
+    fn vertex_ids(&self) -> &[usize] {
+        &self.vertex_ids[..self.num_vertices]
+    }
+}
+
+impl FrictionCollision {
+    /// The number of tangent directions, `dim - 1`.
+    fn tangent_dim(&self) -> usize {
+        self.dim - 1
+    }
+
+    /// The tangential relative velocity $u = T^T \sum_i c_i v_i$ of the stencil velocities
+    /// `v` (row-flattened), as a 2-vector (second entry 0 in 2D).
+    pub fn tangential_velocity<D: Scalar, const N: usize>(&self, v: &SVector<D, N>) -> [D; 2] {
+        let dim = self.dim;
+        let mut u = [constant::<D>(0.0); 2];
+        for (k, uk) in u.iter_mut().enumerate().take(self.tangent_dim()) {
+            for i in 0..self.num_vertices {
+                let c = self.relative_velocity_weights[i];
+                for d in 0..dim {
+                    *uk += v[i * dim + d] * (c * self.tangent_basis[(d, k)]);
+                }
+            }
+        }
+        u
+    }
+
+    /// The map $M = T^T \Gamma$ ((dim - 1) x N, padded to 2 rows) with $u = M v$.
+    fn tangential_map<const N: usize>(&self) -> SMatrix<f64, 2, N> {
+        let dim = self.dim;
+        SMatrix::from_fn(|k, j| {
+            if k < self.tangent_dim() { self.relative_velocity_weights[j / dim] * self.tangent_basis[(j % dim, k)] } else { 0.0 }
+        })
+    }
+}
+
+/// The friction dissipation of one collision as an [`Energy`] of its stencil velocities,
+/// $D(v) = w \lambda\, \mu f_0(\lVert u \rVert)$ with $u = T^T \Gamma v$ and $\mu f_0$ =
+/// [`smooth_mu_f0`] ($\mu_s$, $\mu_k$, `eps_v`); handwritten derivatives
+/// $\nabla D = w \lambda M^T (\mu f_1 / y)\, u$ and
+/// $\nabla^2 D = w \lambda M^T [(\mu f_1 / y) I + ((\mu f_1)' y - \mu f_1) / y^3\, u u^T] M$,
+/// $y = \lVert u \rVert$, $M = T^T \Gamma$.
+#[derive(Clone, Copy, Debug)]
+pub struct FrictionCollisionEnergy<'a> {
+    /// The collision.
+    pub collision: &'a FrictionCollision,
+    /// The velocity threshold $\epsilon_v$.
+    pub eps_v: f64,
+}
+
+impl FrictionCollisionEnergy<'_> {
+    fn scale(&self) -> f64 {
+        self.collision.weight * self.collision.normal_force
+    }
+
+    /// The Hessian of $\mu f_0(\lVert u \rVert)$ with respect to $u$ (2x2, zero-padded in 2D).
+    pub fn tangential_hessian(&self, u: &[f64; 2]) -> SMatrix<f64, 2, 2> {
+        let c = self.collision;
+        let u = SVector::<f64, 2>::from_column_slice(u);
+        let y = u.norm();
+        let identity = if c.dim == 3 { SMatrix::<f64, 2, 2>::identity() } else { SMatrix::from_diagonal(&SVector::<f64, 2>::new(1.0, 0.0)) };
+        let mut h = smooth_mu_f1_over_x(y, c.mu_s, c.mu_k, self.eps_v) * identity;
+        if y > 0.0 {
+            h += smooth_mu_f2_x_minus_mu_f1_over_x3(y, c.mu_s, c.mu_k, self.eps_v) * u * u.transpose();
+        }
+        h
+    }
+
+    /// The local Hessian with the tangential Hessian replaced by `inner`.
+    pub fn hessian_with<const N: usize>(&self, inner: &SMatrix<f64, 2, 2>) -> SMatrix<f64, N, N> {
+        let m = self.collision.tangential_map::<N>();
+        self.scale() * m.transpose() * inner * m
+    }
+}
+
+impl<const N: usize> Energy<N> for FrictionCollisionEnergy<'_> {
+    fn value<D: Scalar>(&self, v: &SVector<D, N>) -> D {
+        let c = self.collision;
+        let [u0, u1] = c.tangential_velocity(v);
+        let s = u0 * u0 + u1 * u1;
+        let f0 = if re(s) == 0.0 {
+            // At rest: μf₀(y) = μf₀(0) + μ_s y² / ε_v + O(y³), written in s = y² so that no square
+            // root of 0 is differentiated; the dropped terms have zero value, gradient and Hessian.
+            s * (c.mu_s / self.eps_v) + smooth_mu_f0(0.0, c.mu_s, c.mu_k, self.eps_v)
+        } else {
+            smooth_mu_f0(s.sqrt(), c.mu_s, c.mu_k, self.eps_v)
+        };
+        f0 * self.scale()
+    }
+}
+
+impl<const N: usize> Handwritten<N> for FrictionCollisionEnergy<'_> {
+    fn gradient(&self, v: &SVector<f64, N>) -> SVector<f64, N> {
+        let c = self.collision;
+        let u = SVector::<f64, 2>::from(c.tangential_velocity(v));
+        let y = u.norm();
+        let f1_over_y = smooth_mu_f1_over_x(y, c.mu_s, c.mu_k, self.eps_v);
+        (self.scale() * f1_over_y) * c.tangential_map::<N>().transpose() * u
+    }
+
+    fn hessian(&self, v: &SVector<f64, N>) -> SMatrix<f64, N, N> {
+        let u = self.collision.tangential_velocity(v);
+        self.hessian_with(&self.tangential_hessian(&u))
+    }
+}
