@@ -287,3 +287,118 @@ fn stencil() -> impl Strategy<Value = (Hard, [f64; 12], f64)> {
         std::array::from_fn(|i| x.fixed_rows::<3>(3 * i).into_owned())
     }
 }
+
+mod energy {
+    //! The per-collision friction energy: handwritten vs autodiff vs central differences, at
+    //! rest (v = 0 exactly), in the static regime, near the threshold and sliding; 3D
+    //! face-vertex and 2D edge-vertex stencils.
+
+    use diffipc::friction::*;
+    use diffipc::scalar::Handwritten;
+    use diffipc::verify::{CheckOptions, check_at};
+    use nalgebra::{SMatrix, SVector, Vector2, Vector3};
+    use proptest::prelude::*;
+
+    use crate::cases;
+
+    fn collision(x: &[f64; 12], dim: usize, mu_s: f64, mu_k: f64) -> FrictionCollision {
+        let p = |i: usize| Vector3::new(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+        let (kind, num_vertices, tangent_basis, closest_point, weights) = if dim == 3 {
+            let c = point_triangle_closest_point(&p(0), &p(1), &p(2), &p(3));
+            let basis = point_triangle_tangent_basis(&p(0), &p(1), &p(2), &p(3));
+            (FrictionCollisionKind::FaceVertex, 4, basis, [c[0], c[1]], [1.0, c[0] + c[1] - 1.0, -c[0], -c[1]])
+        } else {
+            let q = |i: usize| Vector2::new(x[2 * i], x[2 * i + 1]);
+            let alpha = point_edge_closest_point(&q(0), &q(1), &q(2));
+            let t = point_edge_tangent_basis_2d(&q(0), &q(1), &q(2));
+            let mut basis = SMatrix::<f64, 3, 2>::zeros();
+            basis[(0, 0)] = t[0];
+            basis[(1, 0)] = t[1];
+            (FrictionCollisionKind::EdgeVertex, 3, basis, [alpha, 0.0], [1.0, alpha - 1.0, -alpha, 0.0])
+        };
+        FrictionCollision {
+            kind,
+            vertex_ids: [0, 1, 2, 3],
+            num_vertices,
+            dim,
+            closest_point,
+            tangent_basis,
+            relative_velocity_weights: weights,
+            normal_force: 2.5,
+            weight: 0.75,
+            mu_s,
+            mu_k,
+        }
+    }
+
+    /// Velocities scaled so that the tangential speed is `ratio * eps_v` (0 gives v = 0).
+    fn scaled<const N: usize>(c: &FrictionCollision, direction: &[f64; 12], ratio: f64, eps_v: f64) -> SVector<f64, N> {
+        let v = SVector::<f64, N>::from_fn(|i, _| direction[i]);
+        let [u0, u1] = c.tangential_velocity(&v);
+        let speed = (u0 * u0 + u1 * u1).sqrt();
+        if ratio == 0.0 || speed == 0.0 { SVector::zeros() } else { v * (ratio * eps_v / speed) }
+    }
+
+    fn check<const N: usize>(c: &FrictionCollision, v: &SVector<f64, N>, eps_v: f64, fd: bool) -> Result<(), TestCaseError> {
+        let energy = FrictionCollisionEnergy { collision: c, eps_v };
+        // The Hessian's scale is w λ |M|² / eps_v with |M|² = Σ c_i² (T has unit columns); the
+        // floors are relative to it (autodiff itself cancels where the exact Hessian is 0).
+        let map_squared: f64 = c.relative_velocity_weights.iter().map(|w| w * w).sum();
+        let units = c.weight * c.normal_force * map_squared;
+        // Sliding in 2D the exact Hessian is 0 and autodiff cancels to ~1e-16 of the scale, so
+        // the Hessian floor is 1e-6 of it (1e-14 absolute at the 1e-8 tolerance).
+        let tight = CheckOptions { gradient_floor: 1e-10 * units, hessian_floor: 1e-6 * units / eps_v, ..Default::default() };
+        let check = check_at(&energy, v, &tight);
+        prop_assert!(energy.gradient(v).iter().chain(energy.hessian(v).iter()).all(|x| x.is_finite()));
+        prop_assert!(
+            check.gradient_handwritten_vs_autodiff <= 1e-8 && check.hessian_handwritten_vs_autodiff <= 1e-8,
+            "{}D {check:?}\n{}\n{}",
+            c.dim,
+            energy.hessian(v),
+            diffipc::scalar::autodiff_hessian(&energy, v).2
+        );
+        if fd {
+            // An absolute step of 1e-7 eps_v keeps the kinks of μf₀ out of reach.
+            let relative_step = 1e-7 * eps_v / v.amax().max(1.0);
+            let loose = CheckOptions { gradient_floor: 1e-4 * units, hessian_floor: 1e-3 * units / eps_v, relative_step };
+            let check = check_at(&energy, v, &loose);
+            prop_assert!(
+                check.gradient_autodiff_vs_finite_difference <= 1e-5 && check.hessian_autodiff_vs_finite_difference <= 1e-5,
+                "{check:?}"
+            );
+        }
+        Ok(())
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(cases(64)))]
+
+        #[test]
+        fn friction_energy_derivatives(
+            x in prop::array::uniform12(-1.0f64..1.0),
+            direction in prop::array::uniform12(-1.0f64..1.0),
+            ratio in prop_oneof![Just(0.0), 1e-6f64..0.4, 0.6f64..0.99, 1.01f64..5.0],
+            eps_v in (-5.0f64..0.0).prop_map(|e| 10f64.powf(e)),
+            mu_s in 0.0f64..1.0,
+            mu_k in 0.0f64..1.0,
+        ) {
+            // Differences need the kinks (y = eps_v / 2, eps_v) out of reach of the step.
+            let fd = ratio != 0.0;
+            let c3 = collision(&x, 3, mu_s, mu_k);
+            let c2 = collision(&x, 2, mu_s, mu_k);
+            // Degenerate stencils are the kernels' business (tested above); here the map
+            // v -> u must be well conditioned, or v is huge for a given speed.
+            let p = |i: usize| Vector3::new(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+            let area = (p(2) - p(1)).cross(&(p(3) - p(1))).norm();
+            let length = (Vector2::new(x[4], x[5]) - Vector2::new(x[2], x[3])).norm();
+            prop_assume!(area > 0.05 && length > 0.1);
+            for (c, n) in [(&c3, 12), (&c2, 6)] {
+                let v = SVector::<f64, 12>::from_fn(|i, _| if i < n { direction[i] } else { 0.0 });
+                let [u0, u1] = c.tangential_velocity(&v.fixed_rows::<12>(0).into_owned());
+                prop_assume!((u0 * u0 + u1 * u1).sqrt() > 0.1 * v.norm());
+            }
+            check::<12>(&c3, &scaled(&c3, &direction, ratio, eps_v), eps_v, fd)?;
+            check::<6>(&c2, &scaled(&c2, &direction, ratio, eps_v), eps_v, fd)?;
+        }
+    }
+}

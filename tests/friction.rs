@@ -204,6 +204,68 @@ mod tutorial {
         check(&cubes(), FrictionCoefficients::Uniform { mu_s: 0.5, mu_k: 0.3 }, &CUBES_STATIC_KINETIC);
     }
 
-    #[allow(dead_code)]
-    fn _unused(_: Error) {}
+    /// Directional central differences of the assembled value and gradient match the
+    /// assembled gradient and Hessian on the bunny (mixed static and kinetic contacts).
+    #[test]
+    fn bunny_gradient_and_hessian_match_finite_differences() {
+        let bunny = bunny();
+        let friction = FrictionCollisions::build(&bunny.mesh, &bunny.vertices, &bunny.collisions, 1e-3, 100.0, 0.5).unwrap();
+        let potential = FrictionPotential::new(bunny.eps_v).unwrap();
+        let (mesh, v) = (&bunny.mesh, &bunny.velocities);
+        let g = potential.gradient(&friction, mesh, v).unwrap();
+        let h = potential.hessian(&friction, mesh, v, PSDProjectionMethod::None).unwrap();
+        let step = 1e-9;
+        for seed in 0..3 {
+            let direction: Vec<f64> = (0..v.len()).map(|k| (1.3 * k as f64 + seed as f64).cos()).collect();
+            let shifted = |t: f64| -> Vec<f64> { v.iter().zip(&direction).map(|(a, d)| a + t * d).collect() };
+            let value = |t: f64| potential.value(&friction, mesh, &shifted(t)).unwrap();
+            let fd = (value(step) - value(-step)) / (2.0 * step);
+            let exact: f64 = g.iter().zip(&direction).map(|(a, d)| a * d).sum();
+            assert!((fd - exact).abs() <= 1e-6 * exact.abs(), "gradient: {fd:e} vs {exact:e}");
+            let (up, down) = (potential.gradient(&friction, mesh, &shifted(step)).unwrap(), potential.gradient(&friction, mesh, &shifted(-step)).unwrap());
+            let mut h_direction = vec![0.0; v.len()];
+            let (cp, ri, val) = (h.symbolic().col_ptr(), h.symbolic().row_idx(), h.val());
+            for j in 0..h.ncols() {
+                for k in cp[j]..cp[j + 1] {
+                    h_direction[ri[k]] += val[k] * direction[j];
+                }
+            }
+            let scale = h_direction.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            let error = up.iter().zip(&down).zip(&h_direction).map(|((a, b), e)| ((a - b) / (2.0 * step) - e).abs()).fold(0.0, f64::max);
+            assert!(error <= 1e-5 * scale, "hessian: error {error:e} of {scale:e}");
+        }
+    }
+
+    #[test]
+    fn bad_input_names_the_argument() {
+        let bunny = bunny();
+        let (mesh, x, c) = (&bunny.mesh, &bunny.vertices, &bunny.collisions);
+        let name = |e: Error| match e {
+            Error::Shape { name, .. } | Error::OutOfRange { name, .. } | Error::NotFinite { name, .. } => name,
+            other => panic!("unexpected error {other:?}"),
+        };
+        assert_eq!(name(FrictionCollisions::build(mesh, x, c, 1e-3, 100.0, -0.1).unwrap_err()), "mu");
+        assert_eq!(name(FrictionCollisions::build(mesh, x, c, 1e-3, 100.0, f64::NAN).unwrap_err()), "mu");
+        let b = BarrierPotential::new(1e-3).unwrap();
+        let negative = FrictionCoefficients::Uniform { mu_s: 0.5, mu_k: -1.0 };
+        assert_eq!(name(FrictionCollisions::build_with_coefficients(mesh, x, c, &b, negative).unwrap_err()), "mu_k");
+        let short = [0.5; 3];
+        let per_vertex = FrictionCoefficients::PerVertex { mu_s: &short, mu_k: &short };
+        assert_eq!(name(FrictionCollisions::build_with_coefficients(mesh, x, c, &b, per_vertex).unwrap_err()), "mu_s");
+        assert_eq!(name(FrictionCollisions::build(mesh, &x[..x.len() - 3], c, 1e-3, 100.0, 0.5).unwrap_err()), "vertices");
+        assert_eq!(name(FrictionPotential::new(0.0).unwrap_err()), "eps_v");
+        assert_eq!(name(FrictionPotential::new(-1e-3).unwrap_err()), "eps_v");
+
+        // A collision set built on another mesh, and friction collisions used with another mesh.
+        let other = cubes();
+        assert_eq!(name(FrictionCollisions::build(&other.mesh, &other.vertices, c, 1e-3, 100.0, 0.5).unwrap_err()), "mesh");
+        let friction = FrictionCollisions::build(mesh, x, c, 1e-3, 100.0, 0.5).unwrap();
+        let potential = FrictionPotential::new(1e-3).unwrap();
+        assert_eq!(name(potential.value(&friction, &other.mesh, &other.velocities).unwrap_err()), "mesh");
+        let v = &bunny.velocities;
+        assert_eq!(name(potential.gradient(&friction, mesh, &v[..v.len() - 1]).unwrap_err()), "velocities");
+        assert_eq!(name(potential.hessian(&friction, mesh, &v[3..], PSDProjectionMethod::Clamp).unwrap_err()), "velocities");
+        let broken = FrictionPotential { eps_v: -1.0, ..potential };
+        assert_eq!(name(broken.value(&friction, mesh, v).unwrap_err()), "eps_v");
+    }
 }

@@ -6,7 +6,7 @@ use nalgebra::{SMatrix, SVector};
 use crate::collisions::Stencil;
 use crate::scalar::{Energy, Handwritten, Scalar, constant, re};
 
-use super::smooth_mu::{smooth_mu_f0, smooth_mu_f1_over_x, smooth_mu_f2_x_minus_mu_f1_over_x3};
+use super::smooth_mu::{smooth_mu_f0, smooth_mu_f1_over_x, smooth_mu_f2};
 
 /// The type of the normal collision a friction collision was built from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -109,17 +109,23 @@ impl FrictionCollisionEnergy<'_> {
         self.collision.weight * self.collision.normal_force
     }
 
-    /// The Hessian of $\mu f_0(\lVert u \rVert)$ with respect to $u$ (2x2, zero-padded in 2D).
+    /// The Hessian of $\mu f_0(\lVert u \rVert)$ with respect to $u$ (2x2, zero-padded in 2D):
+    /// $(\mu f_1 / y)(I - \hat u \hat u^T) + (\mu f_1)'(y)\, \hat u \hat u^T$, $\hat u = u / y$.
+    ///
+    /// This equals $(\mu f_1 / y) I + ((\mu f_1)' y - \mu f_1) / y^3\, u u^T$ but does not
+    /// cancel where the two terms do (sliding in 2D, where the exact Hessian is 0).
     pub fn tangential_hessian(&self, u: &[f64; 2]) -> SMatrix<f64, 2, 2> {
         let c = self.collision;
         let u = SVector::<f64, 2>::from_column_slice(u);
         let y = u.norm();
         let identity = if c.dim == 3 { SMatrix::<f64, 2, 2>::identity() } else { SMatrix::from_diagonal(&SVector::<f64, 2>::new(1.0, 0.0)) };
-        let mut h = smooth_mu_f1_over_x(y, c.mu_s, c.mu_k, self.eps_v) * identity;
-        if y > 0.0 {
-            h += smooth_mu_f2_x_minus_mu_f1_over_x3(y, c.mu_s, c.mu_k, self.eps_v) * u * u.transpose();
+        let f1_over_y = smooth_mu_f1_over_x(y, c.mu_s, c.mu_k, self.eps_v);
+        if y == 0.0 {
+            return f1_over_y * identity;
         }
-        h
+        let unit = u / y;
+        let along = unit * unit.transpose();
+        f1_over_y * (identity - along) + smooth_mu_f2(y, c.mu_s, c.mu_k, self.eps_v) * along
     }
 
     /// The local Hessian with the tangential Hessian replaced by `inner`.

@@ -143,6 +143,7 @@ impl FrictionCollisions {
         barrier_stiffness: f64,
         mu: f64,
     ) -> Result<Self> {
+        check_nonnegative("mu", mu)?;
         let barrier = BarrierPotential::new(dhat)?.with_stiffness(barrier_stiffness);
         Self::build_with_coefficients(mesh, vertices, collisions, &barrier, FrictionCoefficients::Uniform { mu_s: mu, mu_k: mu })
     }
