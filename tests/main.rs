@@ -5,6 +5,8 @@ mod broad_phase;
 mod collisions;
 mod distance_edge_edge;
 mod distance_point;
+mod friction;
+mod friction_kernels;
 mod linalg;
 mod mesh;
 mod potentials;
