@@ -1,14 +1,14 @@
 //! The lagged friction dissipative potential over velocities.
 
-use faer::sparse::{SparseColMat, Triplet};
+use faer::sparse::SparseColMat;
 use nalgebra::{SMatrix, SVector};
 
 use super::friction_collision::{FrictionCollision, FrictionCollisionEnergy};
 use super::friction_collisions::FrictionCollisions;
-use crate::error::{Error, Result, check_positive};
+use crate::error::{Result, check_positive};
 use crate::linalg::{PSDProjectionMethod, project_to_psd};
 use crate::mesh::CollisionMesh;
-use crate::potentials::assembly::{add_local_gradients, push_local_hessians, sum_local_values};
+use crate::potentials::assembly::{HessianAssembly, HessianPattern, add_local_gradients, sum_local_values};
 use crate::scalar::{Derivatives, Handwritten, autodiff_gradient, autodiff_hessian};
 
 /// The friction potential $D(v) = \sum_k w_k \lambda_k\, \mu f_0(\lVert T_k^T \Gamma_k v
@@ -102,18 +102,23 @@ impl FrictionPotential {
     ) -> Result<SparseColMat<usize, f64>> {
         self.check(collisions, mesh, velocities)?;
         let ndof = velocities.len();
-        let mut triplets: Vec<Triplet<usize, usize, f64>> = Vec::new();
+        let dim = collisions.dim();
+        if dim == 0 || collisions.is_empty() {
+            return Ok(SparseColMat::try_new_from_triplets(ndof, ndof, &[]).expect("an empty matrix forms"));
+        }
         let assembly_psd = match self.derivatives {
             Derivatives::Handwritten => PSDProjectionMethod::None,
             Derivatives::Autodiff => psd,
         };
-        for_each_list!(collisions, |list, N| {
-            push_local_hessians::<N, _>(list, velocities, |c, v| self.local_hessian::<N>(c, v, psd), assembly_psd, &mut triplets);
+        let mut stencils: Vec<&[usize]> = Vec::with_capacity(collisions.len());
+        for_each_list!(collisions, |list, _N| {
+            stencils.extend(list.iter().map(|c| crate::collisions::Stencil::vertex_ids(c)));
         });
-        SparseColMat::try_new_from_triplets(ndof, ndof, &triplets).map_err(|e| Error::OutOfRange {
-            name: "hessian".into(),
-            reason: format!("could not form the sparse matrix: {e:?}"),
-        })
+        let mut hessian = HessianAssembly::new(HessianPattern::new(ndof / dim, dim, &stencils));
+        for_each_list!(collisions, |list, N| {
+            hessian.add_local_hessians::<N, _>(list, velocities, |c, v| self.local_hessian::<N>(c, v, psd), assembly_psd);
+        });
+        Ok(hessian.into_sparse())
     }
 
     fn local_gradient<const N: usize>(&self, c: &FrictionCollision, v: &SVector<f64, N>) -> SVector<f64, N> {
