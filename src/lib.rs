@@ -9,6 +9,7 @@
 pub mod barrier;
 pub mod broad_phase;
 pub mod candidates;
+pub mod ccd;
 pub mod collisions;
 pub mod distance;
 pub mod error;

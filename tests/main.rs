@@ -2,6 +2,7 @@
 
 mod barrier;
 mod broad_phase;
+mod ccd;
 mod collisions;
 mod distance_edge_edge;
 mod distance_point;

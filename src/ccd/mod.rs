@@ -1,0 +1,32 @@
+//! Continuous collision detection (CCD): the earliest time at which two primitives moving
+//! linearly from `t = 0` to `t = 1` may come within a minimum separation.
+//!
+//! Every query is **conservative**: it never reports a time later than the true time of
+//! impact, and never misses a contact, floating-point rounding included. The root finder is
+//! the inclusion-based bisection of Tight Inclusion (Wang et al. 2021, "A Large Scale
+//! Benchmark and an Inclusion-Based Algorithm for Continuous Collision Detection").
+//!
+//! ```
+//! use diffipc::ccd::{CcdOptions, point_triangle_ccd};
+//! use nalgebra::Vector3;
+//!
+//! // A point moving from y = -1 to y = 1 through a static triangle in y = 0.
+//! let (t0, t1, t2) = (Vector3::zeros(), Vector3::x(), Vector3::z());
+//! let (p_t0, p_t1) = (Vector3::new(0.2, -1.0, 0.2), Vector3::new(0.2, 1.0, 0.2));
+//! let toi = point_triangle_ccd(&p_t0, &t0, &t1, &t2, &p_t1, &t0, &t1, &t2, &CcdOptions::default())?;
+//! assert!((toi.unwrap() - 0.5).abs() < 1e-8);
+//! # Ok::<(), diffipc::Error>(())
+//! ```
+
+mod ccd_options;
+mod edge_edge_ccd;
+mod point_edge_ccd;
+mod point_point_ccd;
+mod point_triangle_ccd;
+mod tight_inclusion;
+
+pub use ccd_options::CcdOptions;
+pub use edge_edge_ccd::edge_edge_ccd;
+pub use point_edge_ccd::point_edge_ccd;
+pub use point_point_ccd::point_point_ccd;
+pub use point_triangle_ccd::point_triangle_ccd;
