@@ -64,13 +64,16 @@ impl CcdOptions {
     }
 }
 
+/// Vertex positions at one time, four slots (unused slots zero).
+pub(crate) type Vertices<const DIM: usize> = [[f64; DIM]; 4];
+
 /// Validates `options` and the named vertices (all coordinates finite), then packs the
 /// vertices into the four-slot arrays of the root finder (unused slots stay zero).
 pub(crate) fn prepare<const DIM: usize>(
     options: &CcdOptions,
     names: &[&str],
     vertices: &[&nalgebra::SVector<f64, DIM>],
-) -> Result<([[f64; DIM]; 4], [[f64; DIM]; 4])> {
+) -> Result<(Vertices<DIM>, Vertices<DIM>)> {
     options.validate()?;
     for (name, vertex) in names.iter().zip(vertices) {
         check_finite(name, vertex.as_slice())?;
