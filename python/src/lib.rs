@@ -4,6 +4,7 @@
 mod arrays;
 mod barrier;
 mod candidates;
+mod ccd;
 mod collisions;
 mod convert;
 mod distance;
@@ -20,6 +21,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     barrier::register(m)?;
     candidates::register(m)?;
+    ccd::register(m)?;
     collisions::register(m)?;
     distance::register(m)?;
     linalg::register(m)?;
