@@ -121,32 +121,32 @@ pub fn point_triangle_distance_type(
     Ok(core::point_triangle_distance_type(&p, &t0, &t1, &t2).into())
 }
 
-/// The closest pair of features of the edges `(ea0, ea1)` and `(eb0, eb1)`; nearly parallel
-/// edges (|u x v|^2 < 2.5e-16 |u|^2 |v|^2) take the parallel classification.
-#[pyfunction]
-pub fn edge_edge_distance_type(
-    ea0: &Bound<'_, PyAny>,
-    ea1: &Bound<'_, PyAny>,
-    eb0: &Bound<'_, PyAny>,
-    eb1: &Bound<'_, PyAny>,
-) -> PyResult<EdgeEdgeDistanceType> {
-    let [ea0, ea1, eb0, eb1] =
-        Points::read_3d(["ea0", "ea1", "eb0", "eb1"], [ea0, ea1, eb0, eb1], "edge_edge_distance_type")?;
-    Ok(core::edge_edge_distance_type(&ea0, &ea1, &eb0, &eb1).into())
+/// Defines a Python edge-edge distance-type function over the core function of that name.
+macro_rules! edge_edge_type_function {
+    ($name:ident, $doc:literal) => {
+        #[doc = $doc]
+        #[pyfunction]
+        pub fn $name(
+            ea0: &Bound<'_, PyAny>,
+            ea1: &Bound<'_, PyAny>,
+            eb0: &Bound<'_, PyAny>,
+            eb1: &Bound<'_, PyAny>,
+        ) -> PyResult<EdgeEdgeDistanceType> {
+            let [ea0, ea1, eb0, eb1] =
+                Points::read_3d(["ea0", "ea1", "eb0", "eb1"], [ea0, ea1, eb0, eb1], stringify!($name))?;
+            Ok(core::$name(&ea0, &ea1, &eb0, &eb1).into())
+        }
+    };
 }
 
-/// The closest pair of features of two edges taken as parallel (point-edge or point-point).
-#[pyfunction]
-pub fn edge_edge_parallel_distance_type(
-    ea0: &Bound<'_, PyAny>,
-    ea1: &Bound<'_, PyAny>,
-    eb0: &Bound<'_, PyAny>,
-    eb1: &Bound<'_, PyAny>,
-) -> PyResult<EdgeEdgeDistanceType> {
-    let [ea0, ea1, eb0, eb1] =
-        Points::read_3d(["ea0", "ea1", "eb0", "eb1"], [ea0, ea1, eb0, eb1], "edge_edge_parallel_distance_type")?;
-    Ok(core::edge_edge_parallel_distance_type(&ea0, &ea1, &eb0, &eb1).into())
-}
+edge_edge_type_function!(
+    edge_edge_distance_type,
+    "The closest pair of features of the edges (ea0, ea1) and (eb0, eb1); nearly parallel edges (|u x v|^2 < 2.5e-16 |u|^2 |v|^2) take the parallel classification."
+);
+edge_edge_type_function!(
+    edge_edge_parallel_distance_type,
+    "The closest pair of features of two edges taken as parallel (point-edge or point-point)."
+);
 
 /// The mollifier threshold $\epsilon_x = 10^{-3} \lVert e_a \rVert^2 \lVert e_b \rVert^2$ from rest positions.
 #[pyfunction]
