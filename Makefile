@@ -40,7 +40,7 @@ demo: develop-release
 	$(PY) python/examples/distances_and_barriers.py
 
 bench: develop-release
-	cargo bench --bench kernels
+	cargo bench --bench kernels --bench broad_phase
 	$(PY) python/benchmarks/run.py
 
 clean:
