@@ -9,6 +9,7 @@ mod collisions;
 mod convert;
 mod distance;
 mod enums;
+mod friction;
 mod linalg;
 mod mesh;
 mod potentials;
@@ -24,6 +25,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     ccd::register(m)?;
     collisions::register(m)?;
     distance::register(m)?;
+    friction::register(m)?;
     linalg::register(m)?;
     mesh::register(m)?;
     potentials::register(m)?;

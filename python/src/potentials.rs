@@ -60,7 +60,7 @@ pub fn to_scipy_csc<'py>(py: Python<'py>, matrix: &SparseColMat<usize, f64>) -> 
 /// (1 for other types). `dhat` is a distance; $d_k$ are squared distances.
 #[pyclass(module = "diffipc", frozen)]
 pub struct BarrierPotential {
-    inner: core::BarrierPotential,
+    pub(crate) inner: core::BarrierPotential,
 }
 
 #[pymethods]

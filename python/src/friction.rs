@@ -1,0 +1,192 @@
+//! Lagged friction: friction collisions at the lagged state and the friction potential.
+
+use diffipc::friction::{self as core, FrictionCoefficients};
+use numpy::{AllowTypeChange, PyArray1, PyArrayLike1};
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyTuple;
+
+use crate::arrays::positions;
+use crate::collisions::Collisions;
+use crate::convert::IntoPy;
+use crate::linalg::PSDProjectionMethod;
+use crate::mesh::CollisionMesh;
+use crate::potentials::{BarrierPotential, Derivatives, to_scipy_csc};
+
+/// A friction coefficient: a number, or one per vertex.
+#[derive(Clone)]
+enum Coefficient {
+    Uniform(f64),
+    PerVertex(Vec<f64>),
+}
+
+fn coefficient(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Coefficient> {
+    if let Ok(mu) = obj.extract::<f64>() {
+        return Ok(Coefficient::Uniform(mu));
+    }
+    let array: PyArrayLike1<'_, f64, AllowTypeChange> =
+        obj.extract().map_err(|_| PyTypeError::new_err(format!("{name}: expected a number or one number per vertex")))?;
+    Ok(Coefficient::PerVertex(array.as_array().iter().copied().collect()))
+}
+
+/// Friction collisions: for each normal collision, its normal force magnitude, closest-point
+/// coordinates, tangent basis and friction coefficients, fixed at the lagged state.
+#[pyclass(module = "diffipc")]
+#[derive(Default)]
+pub struct FrictionCollisions {
+    inner: core::FrictionCollisions,
+}
+
+#[pymethods]
+impl FrictionCollisions {
+    #[new]
+    fn new() -> Self {
+        Self::default()
+    }
+
+    /// Builds the set at the lagged `vertices` from `collisions` (built on `mesh`):
+    /// `build(mesh, vertices, collisions, dhat, barrier_stiffness, mu[, mu_k])` (the tutorial's
+    /// form, clamped log barrier) or `build(mesh, vertices, collisions, barrier_potential, mu[,
+    /// mu_k])` (IPC Toolkit 1.6). `mu` (static) and `mu_k` (kinetic, default = mu) are numbers
+    /// or arrays of one coefficient per vertex. Normal force: -kappa b'(s - dmin^2, s_hat) 2 sqrt(s).
+    #[pyo3(signature = (mesh, vertices, collisions, *args))]
+    fn build(
+        &mut self,
+        py: Python<'_>,
+        mesh: &CollisionMesh,
+        vertices: &Bound<'_, PyAny>,
+        collisions: &Collisions,
+        args: &Bound<'_, PyTuple>,
+    ) -> PyResult<()> {
+        let usage = "build(mesh, vertices, collisions, dhat, barrier_stiffness, mu[, mu_k]) or build(mesh, vertices, collisions, barrier_potential, mu[, mu_k])";
+        let first = args.get_item(0).map_err(|_| PyTypeError::new_err(usage))?;
+        let (barrier, rest) = if let Ok(potential) = first.cast::<BarrierPotential>() {
+            (potential.get().inner, 1)
+        } else {
+            let dhat: f64 = first.extract().map_err(|_| PyTypeError::new_err(format!("dhat: expected a number; {usage}")))?;
+            let stiffness: f64 = args
+                .get_item(1)
+                .map_err(|_| PyTypeError::new_err(usage))?
+                .extract()
+                .map_err(|_| PyTypeError::new_err("barrier_stiffness: expected a number"))?;
+            let barrier = diffipc::potentials::BarrierPotential::new(dhat).py()?.with_stiffness(stiffness);
+            (barrier, 2)
+        };
+        if !(rest + 1..=rest + 2).contains(&args.len()) {
+            return Err(PyTypeError::new_err(usage));
+        }
+        let mu_s = coefficient("mu", &args.get_item(rest)?)?;
+        let mu_k = if args.len() == rest + 2 { coefficient("mu_k", &args.get_item(rest + 1)?)? } else { mu_s.clone() };
+        let (v, _) = positions("vertices", vertices, &[mesh.inner.dim()])?;
+        let inner = match (&mu_s, &mu_k) {
+            (Coefficient::Uniform(s), Coefficient::Uniform(k)) => {
+                let coefficients = FrictionCoefficients::Uniform { mu_s: *s, mu_k: *k };
+                py.detach(|| core::FrictionCollisions::build_with_coefficients(&mesh.inner, &v, &collisions.inner, &barrier, coefficients))
+            }
+            (Coefficient::PerVertex(s), Coefficient::PerVertex(k)) => {
+                let coefficients = FrictionCoefficients::PerVertex { mu_s: s, mu_k: k };
+                py.detach(|| core::FrictionCollisions::build_with_coefficients(&mesh.inner, &v, &collisions.inner, &barrier, coefficients))
+            }
+            _ => return Err(PyValueError::new_err("mu, mu_k: both numbers or both per-vertex arrays")),
+        }
+        .py()?;
+        self.inner = inner;
+        Ok(())
+    }
+
+    fn __len__(&self) -> usize {
+        self.inner.len()
+    }
+
+    /// Whether the set is empty.
+    fn empty(&self) -> bool {
+        self.inner.is_empty()
+    }
+
+    /// Normal force magnitudes, one per friction collision (vv, ev, ee, fv, pv order).
+    #[getter]
+    fn normal_force_magnitudes<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_vec(py, self.inner.iter().map(|c| c.normal_force).collect())
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "FrictionCollisions(vv={}, ev={}, ee={}, fv={}, pv={})",
+            self.inner.vv().len(),
+            self.inner.ev().len(),
+            self.inner.ee().len(),
+            self.inner.fv().len(),
+            self.inner.pv().len()
+        )
+    }
+}
+
+/// The lagged friction potential $D(v) = \sum_k w_k \lambda_k \mu_k f_0(\lVert T_k^\top \Gamma_k v \rVert)$
+/// over friction collisions, with the smooth mollifier $f_0$ of width `eps_v` (a speed, or a
+/// displacement per step when v is a displacement).
+#[pyclass(module = "diffipc", frozen)]
+pub struct FrictionPotential {
+    inner: core::FrictionPotential,
+}
+
+#[pymethods]
+impl FrictionPotential {
+    #[new]
+    #[pyo3(signature = (eps_v, derivatives = Derivatives::HANDWRITTEN))]
+    fn new(eps_v: f64, derivatives: Derivatives) -> PyResult<Self> {
+        Ok(Self { inner: core::FrictionPotential::new(eps_v).py()?.with_derivatives(derivatives.into()) })
+    }
+
+    /// The mollifier width.
+    #[getter]
+    fn eps_v(&self) -> f64 {
+        self.inner.eps_v
+    }
+
+    /// D at `velocities` (|V| x dim).
+    fn __call__(&self, py: Python<'_>, collisions: &FrictionCollisions, mesh: &CollisionMesh, velocities: &Bound<'_, PyAny>) -> PyResult<f64> {
+        let (v, _) = positions("velocities", velocities, &[mesh.inner.dim()])?;
+        py.detach(|| self.inner.value(&collisions.inner, &mesh.inner, &v)).py()
+    }
+
+    /// The gradient of D with respect to the velocities, length ndof.
+    fn gradient<'py>(
+        &self,
+        py: Python<'py>,
+        collisions: &FrictionCollisions,
+        mesh: &CollisionMesh,
+        velocities: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let (v, _) = positions("velocities", velocities, &[mesh.inner.dim()])?;
+        let g = py.detach(|| self.inner.gradient(&collisions.inner, &mesh.inner, &v)).py()?;
+        Ok(PyArray1::from_vec(py, g))
+    }
+
+    /// The Hessian of D with respect to the velocities (scipy.sparse.csc_matrix), each local
+    /// Hessian made PSD by `project_hessian_to_psd`.
+    #[pyo3(signature = (collisions, mesh, velocities, project_hessian_to_psd = PSDProjectionMethod::NONE))]
+    fn hessian<'py>(
+        &self,
+        py: Python<'py>,
+        collisions: &FrictionCollisions,
+        mesh: &CollisionMesh,
+        velocities: &Bound<'py, PyAny>,
+        project_hessian_to_psd: PSDProjectionMethod,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (v, _) = positions("velocities", velocities, &[mesh.inner.dim()])?;
+        let h = py.detach(|| self.inner.hessian(&collisions.inner, &mesh.inner, &v, project_hessian_to_psd.into())).py()?;
+        to_scipy_csc(py, &h)
+    }
+
+    fn __repr__(&self) -> String {
+        format!("FrictionPotential(eps_v={})", self.inner.eps_v)
+    }
+}
+
+/// Registers this file's classes.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<FrictionCollisions>()?;
+    m.add("TangentialCollisions", m.getattr("FrictionCollisions")?)?;
+    m.add_class::<FrictionPotential>()?;
+    Ok(())
+}
