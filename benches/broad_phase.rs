@@ -13,11 +13,7 @@ fn folded_cloth(n: usize, gap: f64) -> (Vec<f64>, Vec<[usize; 2]>, Vec<[usize; 3
     for j in 0..=n {
         for i in 0..=n {
             let (x, y) = (i as f64 * h, j as f64 * h);
-            let (x, z) = if x <= 0.5 {
-                (x, 0.0)
-            } else {
-                (1.0 - x, gap * (x - 0.5) / 0.5)
-            };
+            let (x, z) = if x <= 0.5 { (x, 0.0) } else { (1.0 - x, gap * (x - 0.5) / 0.5) };
             vertices.extend_from_slice(&[x, y, z]);
         }
     }
@@ -41,31 +37,16 @@ fn folded_cloth(n: usize, gap: f64) -> (Vec<f64>, Vec<[usize; 2]>, Vec<[usize; 3
 
 fn candidates_build(c: &mut Criterion) {
     let (vertices, edges, faces) = folded_cloth(100, 0.01);
-    let vertices_t1: Vec<f64> = vertices
-        .chunks(3)
-        .flat_map(|p| [p[0], p[1], 0.5 * p[2]])
-        .collect();
+    let vertices_t1: Vec<f64> = vertices.chunks(3).flat_map(|p| [p[0], p[1], 0.5 * p[2]]).collect();
     let mut group = c.benchmark_group("candidates_build_folded_cloth_10k");
     group.sample_size(10);
     for method in BroadPhaseMethod::ALL {
         group.bench_function(format!("{method:?}/static"), |b| {
-            b.iter(|| {
-                Candidates::build_from_arrays(&vertices, None, 3, &edges, &faces, 1e-3, method)
-                    .unwrap()
-            })
+            b.iter(|| Candidates::build_from_arrays(&vertices, None, 3, &edges, &faces, 1e-3, method).unwrap())
         });
         group.bench_function(format!("{method:?}/swept"), |b| {
             b.iter(|| {
-                Candidates::build_from_arrays(
-                    &vertices,
-                    Some(&vertices_t1),
-                    3,
-                    &edges,
-                    &faces,
-                    1e-3,
-                    method,
-                )
-                .unwrap()
+                Candidates::build_from_arrays(&vertices, Some(&vertices_t1), 3, &edges, &faces, 1e-3, method).unwrap()
             })
         });
     }

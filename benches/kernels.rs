@@ -6,14 +6,12 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use diffipc::barrier::{
-    BarrierEnergy, ClampedLogBarrier, ClampedLogSqBarrier, CubicBarrier, NormalizedClampedLogBarrier,
-    TwoStageBarrier,
+    BarrierEnergy, ClampedLogBarrier, ClampedLogSqBarrier, CubicBarrier, NormalizedClampedLogBarrier, TwoStageBarrier,
 };
 use diffipc::distance::{
-    EdgeEdgeCrossSquaredNorm, EdgeEdgeDistance, EdgeEdgeDistanceType, EdgeEdgeMollifier, LineLineDistance,
-    Mollifier, PointEdgeDistance, PointEdgeDistanceType, PointLineDistance, PointPlaneDistance,
-    PointPlaneDistanceFromNormal, PointPointDistance, PointTriangleDistance, PointTriangleDistanceType,
-    edge_edge_cross_squarednorm,
+    EdgeEdgeCrossSquaredNorm, EdgeEdgeDistance, EdgeEdgeDistanceType, EdgeEdgeMollifier, LineLineDistance, Mollifier,
+    PointEdgeDistance, PointEdgeDistanceType, PointLineDistance, PointPlaneDistance, PointPlaneDistanceFromNormal,
+    PointPointDistance, PointTriangleDistance, PointTriangleDistanceType, edge_edge_cross_squarednorm,
 };
 use diffipc::linalg::{PSDProjectionMethod, project_to_psd};
 use diffipc::scalar::{Handwritten, autodiff_gradient, autodiff_hessian};
@@ -49,16 +47,32 @@ fn kernels(c: &mut Criterion) {
     let edge_pair = stencil([-0.5, 0.1, 0.01, 0.6, -0.1, 0.0, 0.05, -0.6, -0.02, -0.1, 0.5, 0.03]);
     let [ea0, ea1, eb0, eb1] = [0, 1, 2, 3].map(|i| edge_pair.fixed_rows::<3>(3 * i).into_owned());
     let eps_x = 10.0 * edge_edge_cross_squarednorm(&ea0, &ea1, &eb0, &eb1);
-    let plane = PointPlaneDistanceFromNormal { origin: Vector3::new(0.0, 0.0, 0.1), normal: Vector3::new(0.1, 0.2, 1.0) };
+    let plane =
+        PointPlaneDistanceFromNormal { origin: Vector3::new(0.0, 0.0, 0.1), normal: Vector3::new(0.1, 0.2, 1.0) };
     bench_kernel(c, "point-point distance 2D", &PointPointDistance::<2>, point_point_2d);
     bench_kernel(c, "point-point distance 3D", &PointPointDistance::<3>, point_point_3d);
     bench_kernel(c, "point-line distance 2D", &PointLineDistance::<2>, point_edge_2d);
     bench_kernel(c, "point-line distance 3D", &PointLineDistance::<3>, point_edge_3d);
-    bench_kernel(c, "point-edge distance 2D (AUTO)", &PointEdgeDistance::<2> { dtype: PointEdgeDistanceType::AUTO }, point_edge_2d);
-    bench_kernel(c, "point-edge distance 3D (AUTO)", &PointEdgeDistance::<3> { dtype: PointEdgeDistanceType::AUTO }, point_edge_3d);
+    bench_kernel(
+        c,
+        "point-edge distance 2D (AUTO)",
+        &PointEdgeDistance::<2> { dtype: PointEdgeDistanceType::AUTO },
+        point_edge_2d,
+    );
+    bench_kernel(
+        c,
+        "point-edge distance 3D (AUTO)",
+        &PointEdgeDistance::<3> { dtype: PointEdgeDistanceType::AUTO },
+        point_edge_3d,
+    );
     bench_kernel(c, "point-plane distance (triangle)", &PointPlaneDistance, point_triangle);
     bench_kernel(c, "point-plane distance (normal)", &plane, point_point_3d.fixed_rows::<3>(0).into_owned());
-    bench_kernel(c, "point-triangle distance (AUTO)", &PointTriangleDistance { dtype: PointTriangleDistanceType::AUTO }, point_triangle);
+    bench_kernel(
+        c,
+        "point-triangle distance (AUTO)",
+        &PointTriangleDistance { dtype: PointTriangleDistanceType::AUTO },
+        point_triangle,
+    );
     bench_kernel(c, "line-line distance", &LineLineDistance, edge_pair);
     bench_kernel(c, "edge-edge distance (AUTO)", &EdgeEdgeDistance { dtype: EdgeEdgeDistanceType::AUTO }, edge_pair);
     bench_kernel(c, "edge-edge cross squared norm", &EdgeEdgeCrossSquaredNorm, edge_pair);

@@ -6,14 +6,14 @@
 use diffipc::barrier::{Barrier, ClampedLogBarrier};
 use diffipc::broad_phase::BroadPhaseMethod;
 use diffipc::collisions::Collisions;
-use diffipc::linalg::PSDProjectionMethod;
-use diffipc::potentials::BarrierPotential;
-use diffipc::scalar::Derivatives;
 use diffipc::distance::{
     PointTriangleDistanceType, point_triangle_distance, point_triangle_distance_gradient,
     point_triangle_distance_hessian, point_triangle_distance_type,
 };
+use diffipc::linalg::PSDProjectionMethod;
 use diffipc::mesh::{CollisionMesh, edges, io::read_mesh, world_bbox_diagonal_length};
+use diffipc::potentials::BarrierPotential;
+use diffipc::scalar::Derivatives;
 use diffipc::scalar::{Energy, Scalar, autodiff_hessian};
 use diffipc::verify::relative_error;
 use nalgebra::{SMatrix, SVector, Vector3};
@@ -69,7 +69,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .faces()
         .iter()
         .filter(|f| !f.contains(&0))
-        .map(|f| (*f, point_triangle_distance(&p, &point(f[0]), &point(f[1]), &point(f[2]), PointTriangleDistanceType::AUTO)))
+        .map(|f| {
+            (*f, point_triangle_distance(&p, &point(f[0]), &point(f[1]), &point(f[2]), PointTriangleDistanceType::AUTO))
+        })
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .ok_or("the mesh has no face")?;
     let [t0, t1, t2] = face.map(point);

@@ -2,8 +2,8 @@
 //! in between, over decades of dhat; PSD projections are PSD, symmetric and idempotent.
 
 use diffipc::barrier::{
-    Barrier, BarrierEnergy, ClampedLogBarrier, ClampedLogSqBarrier, CubicBarrier,
-    NormalizedClampedLogBarrier, TwoStageBarrier,
+    Barrier, BarrierEnergy, ClampedLogBarrier, ClampedLogSqBarrier, CubicBarrier, NormalizedClampedLogBarrier,
+    TwoStageBarrier,
 };
 use diffipc::linalg::{PSDProjectionMethod, project_to_pd, project_to_psd};
 use diffipc::verify::{CheckOptions, check_at_best_step};
@@ -33,7 +33,11 @@ fn fraction(min_gap_exponent: f64) -> impl Strategy<Value = f64> {
 /// Floors in the barrier's units, so the flat tail at dhat is compared absolutely.
 fn options<B: Barrier>(barrier: &B, dhat: f64) -> CheckOptions {
     let units = barrier.units(dhat);
-    CheckOptions { gradient_floor: 1e-10 * units / dhat, hessian_floor: 1e-10 * units / (dhat * dhat), ..Default::default() }
+    CheckOptions {
+        gradient_floor: 1e-10 * units / dhat,
+        hessian_floor: 1e-10 * units / (dhat * dhat),
+        ..Default::default()
+    }
 }
 
 /// Handwritten vs autodiff to 1e-8 at any `d` in (0, dhat).
@@ -46,7 +50,11 @@ fn handwritten_matches_autodiff<B: Barrier + Copy>(barrier: B, dhat: f64, fracti
 }
 
 /// Autodiff vs central differences to 1e-5 (gaps to dhat wide enough for a difference step).
-fn autodiff_matches_finite_differences<B: Barrier + Copy>(barrier: B, dhat: f64, fraction: f64) -> Result<(), TestCaseError> {
+fn autodiff_matches_finite_differences<B: Barrier + Copy>(
+    barrier: B,
+    dhat: f64,
+    fraction: f64,
+) -> Result<(), TestCaseError> {
     let x = SVector::<f64, 1>::new(fraction * dhat);
     let check = check_at_best_step(&BarrierEnergy::new(barrier, dhat), &x, &options(&barrier, dhat));
     prop_assert!(check.gradient_autodiff_vs_finite_difference <= 1e-5, "d = {:e}, dhat = {dhat:e}: {check:?}", x[0]);

@@ -18,9 +18,7 @@ use crate::{assert_sample, cases, generated};
 
 const TYPES: [EdgeEdgeDistanceType; 10] = {
     use EdgeEdgeDistanceType::*;
-    [
-        EA0_EB0, EA0_EB1, EA1_EB0, EA1_EB1, EA_EB0, EA_EB1, EA0_EB, EA1_EB, EA_EB, AUTO,
-    ]
+    [EA0_EB0, EA0_EB1, EA1_EB0, EA1_EB1, EA_EB0, EA_EB1, EA0_EB, EA1_EB, EA_EB, AUTO]
 };
 
 fn vertices(pair: &Stencil<12>) -> [Vector3<f64>; 4] {

@@ -6,9 +6,9 @@
 
 use diffipc::distance::*;
 use diffipc::verify::samples::{
-    PointEdgeCase, PointPlaneCase, PointTriangleCase, Stencil, leading_vertices, point_edge_sample,
-    point_edge_stencil, point_line_sample, point_plane_from_normal_input, point_plane_sample,
-    point_point_sample, point_triangle_sample, point_triangle_stencil,
+    PointEdgeCase, PointPlaneCase, PointTriangleCase, Stencil, leading_vertices, point_edge_sample, point_edge_stencil,
+    point_line_sample, point_plane_from_normal_input, point_plane_sample, point_point_sample, point_triangle_sample,
+    point_triangle_stencil,
 };
 use nalgebra::{SVector, Vector3};
 use proptest::prelude::*;
@@ -19,12 +19,8 @@ fn vertex<const DIM: usize, const N: usize>(x: &SVector<f64, N>, i: usize) -> SV
     x.fixed_rows::<DIM>(i * DIM).into_owned()
 }
 
-const EDGE_TYPES: [PointEdgeDistanceType; 4] = [
-    PointEdgeDistanceType::P_E0,
-    PointEdgeDistanceType::P_E1,
-    PointEdgeDistanceType::P_E,
-    PointEdgeDistanceType::AUTO,
-];
+const EDGE_TYPES: [PointEdgeDistanceType; 4] =
+    [PointEdgeDistanceType::P_E0, PointEdgeDistanceType::P_E1, PointEdgeDistanceType::P_E, PointEdgeDistanceType::AUTO];
 
 const TRIANGLE_TYPES: [PointTriangleDistanceType; 8] = [
     PointTriangleDistanceType::P_T0,

@@ -42,9 +42,16 @@ fn check_mollifier<E: diffipc::scalar::Handwritten<1>>(
 ) -> Result<(), TestCaseError> {
     let x = SVector::from_element(y);
     let (gradient_units, hessian_units) = (units / eps_v, units / (eps_v * eps_v));
-    let tight = CheckOptions { gradient_floor: 1e-10 * gradient_units, hessian_floor: 1e-10 * hessian_units, ..Default::default() };
+    let tight = CheckOptions {
+        gradient_floor: 1e-10 * gradient_units,
+        hessian_floor: 1e-10 * hessian_units,
+        ..Default::default()
+    };
     let check = check_at(energy, &x, &tight);
-    prop_assert!(check.gradient_handwritten_vs_autodiff <= 1e-8 && check.hessian_handwritten_vs_autodiff <= 1e-8, "{check:?}");
+    prop_assert!(
+        check.gradient_handwritten_vs_autodiff <= 1e-8 && check.hessian_handwritten_vs_autodiff <= 1e-8,
+        "{check:?}"
+    );
     // The looser floors absorb the roundoff of differencing where a derivative is nearly 0.
     let loose = CheckOptions {
         gradient_floor: 1e-4 * gradient_units,
@@ -122,9 +129,9 @@ mod kernels {
     }
 
     /// A hard stencil and the handwritten-vs-autodiff tolerance it allows: 1e-8, or 1e-6 when the
-/// stencil is within 1e-5 (relative) of degenerate, where both sides lose digits to the
-/// conditioning (derivatives grow like 1 / sine of the angle, or worse).
-fn stencil() -> impl Strategy<Value = (Hard, [f64; 12], f64)> {
+    /// stencil is within 1e-5 (relative) of degenerate, where both sides lose digits to the
+    /// conditioning (derivatives grow like 1 / sine of the angle, or worse).
+    fn stencil() -> impl Strategy<Value = (Hard, [f64; 12], f64)> {
         let hard = prop::sample::select(vec![
             Hard::Uniform,
             Hard::NearlyParallel,
@@ -139,7 +146,8 @@ fn stencil() -> impl Strategy<Value = (Hard, [f64; 12], f64)> {
             |(hard, scale, mut x, t, exponent, which)| {
                 let tiny = 10f64.powf(exponent);
                 let point = |x: &[f64; 12], i: usize| Vector3::new(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
-                let set = |x: &mut [f64; 12], i: usize, v: Vector3<f64>| x[3 * i..3 * i + 3].copy_from_slice(v.as_slice());
+                let set =
+                    |x: &mut [f64; 12], i: usize, v: Vector3<f64>| x[3 * i..3 * i + 3].copy_from_slice(v.as_slice());
                 let bump = Vector3::new(0.3, -0.7, 0.2).normalize() * tiny;
                 match hard {
                     Hard::Uniform => {}
@@ -217,7 +225,10 @@ fn stencil() -> impl Strategy<Value = (Hard, [f64; 12], f64)> {
         prop_assert!((v - value(x)).amax() <= 1e-14 * v.amax().max(1.0), "{what}: f64 and dual values differ");
         let floor = 1e-10 / scale;
         let error = (handwritten - autodiff).amax() / autodiff.amax().max(floor);
-        prop_assert!(error <= tolerance, "{what}: handwritten vs autodiff {error:e} ({hard:?}) at {x:?}\n{handwritten}\n{autodiff}");
+        prop_assert!(
+            error <= tolerance,
+            "{what}: handwritten vs autodiff {error:e} ({hard:?}) at {x:?}\n{handwritten}\n{autodiff}"
+        );
         if matches!(hard, Hard::Uniform) {
             let fd = finite_difference(&value, x, 1e-6 * scale);
             let error = (fd - autodiff).amax() / fd.amax().max(1e-5 / scale);
@@ -339,7 +350,12 @@ mod energy {
         if ratio == 0.0 || speed == 0.0 { SVector::zeros() } else { v * (ratio * eps_v / speed) }
     }
 
-    fn check<const N: usize>(c: &FrictionCollision, v: &SVector<f64, N>, eps_v: f64, fd: bool) -> Result<(), TestCaseError> {
+    fn check<const N: usize>(
+        c: &FrictionCollision,
+        v: &SVector<f64, N>,
+        eps_v: f64,
+        fd: bool,
+    ) -> Result<(), TestCaseError> {
         let energy = FrictionCollisionEnergy { collision: c, eps_v };
         // The Hessian's scale is w λ |M|² / eps_v with |M|² = Σ c_i² (T has unit columns); the
         // floors are relative to it (autodiff itself cancels where the exact Hessian is 0).
@@ -347,7 +363,8 @@ mod energy {
         let units = c.weight * c.normal_force * map_squared;
         // Sliding in 2D the exact Hessian is 0 and autodiff cancels to ~1e-16 of the scale, so
         // the Hessian floor is 1e-6 of it (1e-14 absolute at the 1e-8 tolerance).
-        let tight = CheckOptions { gradient_floor: 1e-10 * units, hessian_floor: 1e-6 * units / eps_v, ..Default::default() };
+        let tight =
+            CheckOptions { gradient_floor: 1e-10 * units, hessian_floor: 1e-6 * units / eps_v, ..Default::default() };
         let check = check_at(&energy, v, &tight);
         prop_assert!(energy.gradient(v).iter().chain(energy.hessian(v).iter()).all(|x| x.is_finite()));
         prop_assert!(
@@ -360,10 +377,12 @@ mod energy {
         if fd {
             // An absolute step of 1e-7 eps_v keeps the kinks of μf₀ out of reach.
             let relative_step = 1e-7 * eps_v / v.amax().max(1.0);
-            let loose = CheckOptions { gradient_floor: 1e-4 * units, hessian_floor: 1e-3 * units / eps_v, relative_step };
+            let loose =
+                CheckOptions { gradient_floor: 1e-4 * units, hessian_floor: 1e-3 * units / eps_v, relative_step };
             let check = check_at(&energy, v, &loose);
             prop_assert!(
-                check.gradient_autodiff_vs_finite_difference <= 1e-5 && check.hessian_autodiff_vs_finite_difference <= 1e-5,
+                check.gradient_autodiff_vs_finite_difference <= 1e-5
+                    && check.hessian_autodiff_vs_finite_difference <= 1e-5,
                 "{check:?}"
             );
         }

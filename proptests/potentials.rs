@@ -29,7 +29,11 @@ fn coordinates<const N: usize>() -> impl Strategy<Value = SVector<f64, N>> {
 
 /// `(s - dmin²) / ŝ`: near 0, just below 1, or in between.
 fn fraction() -> impl Strategy<Value = f64> {
-    prop_oneof![(-6.0f64..-1.0).prop_map(|e| 10f64.powf(e)), (-6.0f64..-1.0).prop_map(|e| 1.0 - 10f64.powf(e)), 0.05f64..0.95]
+    prop_oneof![
+        (-6.0f64..-1.0).prop_map(|e| 10f64.powf(e)),
+        (-6.0f64..-1.0).prop_map(|e| 1.0 - 10f64.powf(e)),
+        0.05f64..0.95
+    ]
 }
 
 fn barrier_kind() -> impl Strategy<Value = BarrierKind> {

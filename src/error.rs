@@ -32,7 +32,9 @@ pub enum Error {
         reason: String,
     },
     /// A connectivity array (edges, faces, tetrahedra) refers to a vertex that does not exist.
-    #[error("{name}: row {index} refers to vertex {value}, but there are only {len} vertices (valid indices are 0..{len})")]
+    #[error(
+        "{name}: row {index} refers to vertex {value}, but there are only {len} vertices (valid indices are 0..{len})"
+    )]
     IndexOutOfRange {
         /// The argument's name.
         name: String,

@@ -1,9 +1,8 @@
 use diffipc::barrier::{
-    Barrier, BarrierEnergy, ClampedLogBarrier, ClampedLogSqBarrier, CubicBarrier,
-    NormalizedClampedLogBarrier, TwoStageBarrier, barrier, barrier_first_derivative,
-    barrier_second_derivative,
+    Barrier, BarrierEnergy, ClampedLogBarrier, ClampedLogSqBarrier, CubicBarrier, NormalizedClampedLogBarrier,
+    TwoStageBarrier, barrier, barrier_first_derivative, barrier_second_derivative,
 };
-use diffipc::scalar::{autodiff_hessian, Handwritten};
+use diffipc::scalar::{Handwritten, autodiff_hessian};
 use nalgebra::SVector;
 
 const DHAT: f64 = 2e-3;

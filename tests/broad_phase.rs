@@ -5,9 +5,7 @@
 use std::collections::BTreeSet;
 
 use diffipc::Error;
-use diffipc::broad_phase::{
-    Aabb, BoxPairs, BroadPhase, BroadPhaseMethod, edge_boxes, face_boxes, vertex_boxes,
-};
+use diffipc::broad_phase::{Aabb, BoxPairs, BroadPhase, BroadPhaseMethod, edge_boxes, face_boxes, vertex_boxes};
 use diffipc::candidates::Candidates;
 
 /// SplitMix64: a tiny deterministic generator, so the tests need no extra dependency.
@@ -93,12 +91,7 @@ fn triangle_soup(rng: &mut Rng, num_triangles: usize, size: f64) -> Mesh {
             vertices.push(rng.uniform());
         }
     }
-    Mesh {
-        dim: 3,
-        vertices,
-        edges,
-        faces,
-    }
+    Mesh { dim: 3, vertices, edges, faces }
 }
 
 /// Random polylines of segments about `size` long in the unit square, plus loose vertices.
@@ -110,10 +103,7 @@ fn edge_mesh_2d(rng: &mut Rng, num_edges: usize, size: f64) -> Mesh {
         let first = vertices.len() / 2;
         vertices.extend_from_slice(&point);
         for k in 0..1 + rng.below(6) {
-            point = [
-                point[0] + rng.range(-size, size),
-                point[1] + rng.range(-size, size),
-            ];
+            point = [point[0] + rng.range(-size, size), point[1] + rng.range(-size, size)];
             vertices.extend_from_slice(&point);
             edges.push([first + k, first + k + 1]);
         }
@@ -124,12 +114,7 @@ fn edge_mesh_2d(rng: &mut Rng, num_edges: usize, size: f64) -> Mesh {
     // Two loose vertices at the same place: a vertex-vertex candidate even at radius 0.
     let point = [rng.uniform(), rng.uniform()];
     vertices.extend_from_slice(&[point[0], point[1], point[0], point[1]]);
-    Mesh {
-        dim: 2,
-        vertices,
-        edges,
-        faces: Vec::new(),
-    }
+    Mesh { dim: 2, vertices, edges, faces: Vec::new() }
 }
 
 /// A square grid of n x n cells, triangulated, folded in half so its two halves face each
@@ -142,11 +127,7 @@ fn folded_grid(n: usize, gap: f64) -> Mesh {
             let x = i as f64 * h;
             let y = j as f64 * h;
             // Fold at x = 0.5: the right half is mirrored back over the left, rising to gap at its end.
-            let (x, z) = if x <= 0.5 {
-                (x, 0.0)
-            } else {
-                (1.0 - x, gap * (x - 0.5) / 0.5)
-            };
+            let (x, z) = if x <= 0.5 { (x, 0.0) } else { (1.0 - x, gap * (x - 0.5) / 0.5) };
             vertices.extend_from_slice(&[x, y, z]);
         }
     }
@@ -159,36 +140,21 @@ fn folded_grid(n: usize, gap: f64) -> Mesh {
         }
     }
     let edges = edges_of(&faces);
-    Mesh {
-        dim: 3,
-        vertices,
-        edges,
-        faces,
-    }
+    Mesh { dim: 3, vertices, edges, faces }
 }
 
 /// The vertices moved by a random displacement of up to `amount` per coordinate.
 fn displaced(rng: &mut Rng, vertices: &[f64], amount: f64) -> Vec<f64> {
-    vertices
-        .iter()
-        .map(|&x| x + rng.range(-amount, amount))
-        .collect()
+    vertices.iter().map(|&x| x + rng.range(-amount, amount)).collect()
 }
 
 /// Rows of comma-separated numbers from a shared data file.
 fn read_csv(name: &str) -> Vec<Vec<f64>> {
-    let path = format!(
-        "{}/../shared/data/meshes/mesh-2D/{name}",
-        env!("CARGO_MANIFEST_DIR")
-    );
+    let path = format!("{}/../shared/data/meshes/mesh-2D/{name}", env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
     text.lines()
         .filter(|line| !line.trim().is_empty())
-        .map(|line| {
-            line.split(',')
-                .map(|x| x.trim().parse::<f64>().expect("a number"))
-                .collect()
-        })
+        .map(|line| line.split(',').map(|x| x.trim().parse::<f64>().expect("a number")).collect())
         .collect()
 }
 
@@ -197,56 +163,30 @@ fn shared_mesh_2d() -> (Mesh, Vec<f64>) {
     let flat = |rows: Vec<Vec<f64>>| -> Vec<f64> {
         rows.iter()
             .flat_map(|row| {
-                assert!(
-                    row.len() == 2 || row[2] == 0.0,
-                    "the 2D mesh has a nonzero z"
-                );
+                assert!(row.len() == 2 || row[2] == 0.0, "the 2D mesh has a nonzero z");
                 row[..2].to_vec()
             })
             .collect()
     };
     let vertices = flat(read_csv("V_t0.csv"));
     let vertices_t1 = flat(read_csv("V_t1.csv"));
-    let edges = read_csv("E.csv")
-        .iter()
-        .map(|row| [row[0] as usize, row[1] as usize])
-        .collect();
-    (
-        Mesh {
-            dim: 2,
-            vertices,
-            edges,
-            faces: Vec::new(),
-        },
-        vertices_t1,
-    )
+    let edges = read_csv("E.csv").iter().map(|row| [row[0] as usize, row[1] as usize]).collect();
+    (Mesh { dim: 2, vertices, edges, faces: Vec::new() }, vertices_t1)
 }
 
 /// A shared binary little-endian PLY with double x, y, z and uint8/int32 face lists (the
 /// layout of the shared meshes; anything else fails the test rather than misreading).
 fn shared_ply(name: &str) -> Mesh {
-    let path = format!(
-        "{}/../shared/data/meshes/{name}",
-        env!("CARGO_MANIFEST_DIR")
-    );
+    let path = format!("{}/../shared/data/meshes/{name}", env!("CARGO_MANIFEST_DIR"));
     let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
     let end = b"end_header\n";
-    let header_end = bytes
-        .windows(end.len())
-        .position(|w| w == end)
-        .expect("a PLY header")
-        + end.len();
+    let header_end = bytes.windows(end.len()).position(|w| w == end).expect("a PLY header") + end.len();
     let header = std::str::from_utf8(&bytes[..header_end]).expect("an ASCII header");
     assert!(header.contains("format binary_little_endian 1.0"));
-    assert!(
-        header.contains("property double x\nproperty double y\nproperty double z\nelement face")
-    );
+    assert!(header.contains("property double x\nproperty double y\nproperty double z\nelement face"));
     assert!(header.contains("property list uint8 int32 vertex_indices"));
     let count = |element: &str| -> usize {
-        let line = header
-            .lines()
-            .find(|l| l.starts_with(&format!("element {element} ")))
-            .expect("an element");
+        let line = header.lines().find(|l| l.starts_with(&format!("element {element} "))).expect("an element");
         line.rsplit(' ').next().unwrap().parse().unwrap()
     };
     let (num_vertices, num_faces) = (count("vertex"), count("face"));
@@ -268,30 +208,12 @@ fn shared_ply(name: &str) -> Mesh {
         faces.push(face);
     }
     let edges = edges_of(&faces);
-    Mesh {
-        dim: 3,
-        vertices,
-        edges,
-        faces,
-    }
+    Mesh { dim: 3, vertices, edges, faces }
 }
 
-fn build(
-    mesh: &Mesh,
-    vertices_t1: Option<&[f64]>,
-    radius: f64,
-    method: BroadPhaseMethod,
-) -> Candidates {
-    Candidates::build_from_arrays(
-        &mesh.vertices,
-        vertices_t1,
-        mesh.dim,
-        &mesh.edges,
-        &mesh.faces,
-        radius,
-        method,
-    )
-    .expect("valid input")
+fn build(mesh: &Mesh, vertices_t1: Option<&[f64]>, radius: f64, method: BroadPhaseMethod) -> Candidates {
+    Candidates::build_from_arrays(&mesh.vertices, vertices_t1, mesh.dim, &mesh.edges, &mesh.faces, radius, method)
+        .expect("valid input")
 }
 
 /// Every method's candidates equal brute force's, which equal the naive reference's; returns them.
@@ -315,11 +237,7 @@ fn naive_candidates(
     radius: f64,
     can_collide: &dyn Fn(usize, usize) -> bool,
 ) -> Candidates {
-    fn boxes<const D: usize>(
-        mesh: &Mesh,
-        t1: Option<&[f64]>,
-        r: f64,
-    ) -> (Vec<Aabb<3>>, Vec<Aabb<3>>, Vec<Aabb<3>>) {
+    fn boxes<const D: usize>(mesh: &Mesh, t1: Option<&[f64]>, r: f64) -> (Vec<Aabb<3>>, Vec<Aabb<3>>, Vec<Aabb<3>>) {
         let lift = |b: Aabb<D>| {
             let mut out = Aabb::<3>::from_point([0.0; 3]);
             out.min[..D].copy_from_slice(&b.min);
@@ -328,45 +246,26 @@ fn naive_candidates(
         };
         let v = vertex_boxes::<D>(&mesh.vertices, t1, r).unwrap();
         let e = edge_boxes(&v, &mesh.edges).unwrap();
-        let f = if D == 3 {
-            face_boxes(&v, &mesh.faces).unwrap()
-        } else {
-            Vec::new()
-        };
-        (
-            v.into_iter().map(lift).collect(),
-            e.into_iter().map(lift).collect(),
-            f.into_iter().map(lift).collect(),
-        )
+        let f = if D == 3 { face_boxes(&v, &mesh.faces).unwrap() } else { Vec::new() };
+        (v.into_iter().map(lift).collect(), e.into_iter().map(lift).collect(), f.into_iter().map(lift).collect())
     }
-    let (vb, eb, fb) = if mesh.dim == 2 {
-        boxes::<2>(mesh, vertices_t1, radius)
-    } else {
-        boxes::<3>(mesh, vertices_t1, radius)
-    };
+    let (vb, eb, fb) =
+        if mesh.dim == 2 { boxes::<2>(mesh, vertices_t1, radius) } else { boxes::<3>(mesh, vertices_t1, radius) };
     let n = vb.len();
-    let on_edge: Vec<bool> = (0..n)
-        .map(|v| mesh.edges.iter().any(|e| e.contains(&v)))
-        .collect();
-    let on_face: Vec<bool> = (0..n)
-        .map(|v| mesh.faces.iter().any(|f| f.contains(&v)))
-        .collect();
+    let on_edge: Vec<bool> = (0..n).map(|v| mesh.edges.iter().any(|e| e.contains(&v))).collect();
+    let on_face: Vec<bool> = (0..n).map(|v| mesh.faces.iter().any(|f| f.contains(&v))).collect();
     let codim_vertex = |v: usize| !on_edge[v] && !on_face[v];
     let face_edges = edges_of(&mesh.faces);
     let codim_edge = |e: usize| {
         let [a, b] = mesh.edges[e];
         !face_edges.contains(&[a.min(b), a.max(b)])
     };
-    let any =
-        |xs: &[usize], ys: &[usize]| xs.iter().any(|&x| ys.iter().any(|&y| can_collide(x, y)));
+    let any = |xs: &[usize], ys: &[usize]| xs.iter().any(|&x| ys.iter().any(|&y| can_collide(x, y)));
     let mut c = Candidates::new();
     for i in 0..n {
         for j in i + 1..n {
             if codim_vertex(i) && codim_vertex(j) && vb[i].overlaps(&vb[j]) && can_collide(i, j) {
-                c.vv.push(diffipc::candidates::VertexVertexCandidate {
-                    vertex0_id: i,
-                    vertex1_id: j,
-                });
+                c.vv.push(diffipc::candidates::VertexVertexCandidate { vertex0_id: i, vertex1_id: j });
             }
         }
     }
@@ -374,10 +273,7 @@ fn naive_candidates(
         for v in 0..n {
             let allowed = mesh.dim == 2 || (codim_edge(e) && codim_vertex(v));
             if allowed && !edge.contains(&v) && eb[e].overlaps(&vb[v]) && any(&[v], edge) {
-                c.ev.push(diffipc::candidates::EdgeVertexCandidate {
-                    edge_id: e,
-                    vertex_id: v,
-                });
+                c.ev.push(diffipc::candidates::EdgeVertexCandidate { edge_id: e, vertex_id: v });
             }
         }
     }
@@ -385,20 +281,14 @@ fn naive_candidates(
         for (i, a) in mesh.edges.iter().enumerate() {
             for (j, b) in mesh.edges.iter().enumerate().skip(i + 1) {
                 if !a.iter().any(|v| b.contains(v)) && eb[i].overlaps(&eb[j]) && any(a, b) {
-                    c.ee.push(diffipc::candidates::EdgeEdgeCandidate {
-                        edge0_id: i,
-                        edge1_id: j,
-                    });
+                    c.ee.push(diffipc::candidates::EdgeEdgeCandidate { edge0_id: i, edge1_id: j });
                 }
             }
         }
         for (f, face) in mesh.faces.iter().enumerate() {
             for v in 0..n {
                 if !face.contains(&v) && fb[f].overlaps(&vb[v]) && any(&[v], face) {
-                    c.fv.push(diffipc::candidates::FaceVertexCandidate {
-                        face_id: f,
-                        vertex_id: v,
-                    });
+                    c.fv.push(diffipc::candidates::FaceVertexCandidate { face_id: f, vertex_id: v });
                 }
             }
         }
@@ -419,10 +309,7 @@ fn brute_force_equals_the_naive_rules_on_small_meshes() {
         let t1 = displaced(&mut rng, &mesh.vertices, 0.05);
         for vertices_t1 in [None, Some(t1.as_slice())] {
             let reference = build(&mesh, vertices_t1, radius, BroadPhaseMethod::BruteForce);
-            assert_eq!(
-                reference,
-                naive_candidates(&mesh, vertices_t1, radius, &|_, _| true)
-            );
+            assert_eq!(reference, naive_candidates(&mesh, vertices_t1, radius, &|_, _| true));
             assert!(!reference.is_empty());
         }
     }
@@ -431,12 +318,7 @@ fn brute_force_equals_the_naive_rules_on_small_meshes() {
 #[test]
 fn every_method_equals_brute_force_on_random_triangle_soups() {
     let mut rng = Rng(2);
-    for (num_triangles, size, radius) in [
-        (300, 0.05, 0.0),
-        (500, 0.03, 0.01),
-        (200, 0.2, 0.005),
-        (2, 0.3, 0.1),
-    ] {
+    for (num_triangles, size, radius) in [(300, 0.05, 0.0), (500, 0.03, 0.01), (200, 0.2, 0.005), (2, 0.3, 0.1)] {
         let mesh = triangle_soup(&mut rng, num_triangles, size);
         let candidates = assert_all_methods_agree(&mesh, None, radius);
         assert!(!candidates.ee.is_empty() && !candidates.fv.is_empty());
@@ -472,16 +354,8 @@ fn every_method_equals_brute_force_on_the_swept_case() {
     let edges_2d = edge_mesh_2d(&mut rng, 500, 0.03);
     let edges_2d_t1 = displaced(&mut rng, &edges_2d.vertices, 0.05);
     let grid = folded_grid(16, 0.05);
-    let grid_t1: Vec<f64> = grid
-        .vertices
-        .chunks(3)
-        .flat_map(|p| [p[0], p[1], 0.5 * p[2]])
-        .collect();
-    for (mesh, t1) in [
-        (&soup, &soup_t1),
-        (&edges_2d, &edges_2d_t1),
-        (&grid, &grid_t1),
-    ] {
+    let grid_t1: Vec<f64> = grid.vertices.chunks(3).flat_map(|p| [p[0], p[1], 0.5 * p[2]]).collect();
+    for (mesh, t1) in [(&soup, &soup_t1), (&edges_2d, &edges_2d_t1), (&grid, &grid_t1)] {
         let swept = assert_all_methods_agree(mesh, Some(t1), 0.001);
         // Swept boxes hold the static boxes at both ends, so they find at least those pairs.
         let at_t0 = build(mesh, None, 0.001, BroadPhaseMethod::BruteForce);
@@ -498,26 +372,14 @@ fn every_method_equals_brute_force_on_the_shared_2d_mesh() {
     for radius in [0.0, 1e-3, 0.05, 0.5] {
         let static_candidates = assert_all_methods_agree(&mesh, None, radius);
         let swept = assert_all_methods_agree(&mesh, Some(&vertices_t1), radius);
-        assert_eq!(
-            static_candidates,
-            naive_candidates(&mesh, None, radius, &|_, _| true)
-        );
-        assert_eq!(
-            swept,
-            naive_candidates(&mesh, Some(&vertices_t1), radius, &|_, _| true)
-        );
+        assert_eq!(static_candidates, naive_candidates(&mesh, None, radius, &|_, _| true));
+        assert_eq!(swept, naive_candidates(&mesh, Some(&vertices_t1), radius, &|_, _| true));
     }
 }
 
 #[test]
 fn every_method_equals_brute_force_on_the_shared_meshes() {
-    for name in [
-        "two-cubes-close.ply",
-        "two-cubes-far.ply",
-        "two-cubes-intersecting.ply",
-        "cube.ply",
-        "bunny.ply",
-    ] {
+    for name in ["two-cubes-close.ply", "two-cubes-far.ply", "two-cubes-intersecting.ply", "cube.ply", "bunny.ply"] {
         let mesh = shared_ply(name);
         for radius in [0.0, 1e-3] {
             assert_all_methods_agree(&mesh, None, radius);
@@ -531,10 +393,7 @@ fn the_user_filter_keeps_pairs_with_any_vertex_pair_that_can_collide() {
     // Vertices in three groups of 16 consecutive ones (mostly whole elements); only vertices
     // of different groups collide.
     let can_collide = |i: usize, j: usize| (i / 16) % 3 != (j / 16) % 3;
-    for mesh in [
-        triangle_soup(&mut rng, 60, 0.1),
-        edge_mesh_2d(&mut rng, 100, 0.08),
-    ] {
+    for mesh in [triangle_soup(&mut rng, 60, 0.1), edge_mesh_2d(&mut rng, 100, 0.08)] {
         let reference = naive_candidates(&mesh, None, 0.01, &can_collide);
         let unfiltered = build(&mesh, None, 0.01, BroadPhaseMethod::BruteForce);
         assert!(reference.len() < unfiltered.len());
@@ -596,53 +455,28 @@ fn box_pairs_of_every_method_equal_brute_force_on_random_and_degenerate_boxes() 
         .collect();
     let mut huge_and_tiny = random_boxes(&mut rng, 300, 0.001);
     huge_and_tiny.push(Aabb::new([-10.0; 3], [10.0; 3]));
-    let sets = [
-        random_boxes(&mut rng, 400, 0.05),
-        random_boxes(&mut rng, 300, 0.3),
-        same_point,
-        lattice,
-        huge_and_tiny,
-    ];
+    let sets =
+        [random_boxes(&mut rng, 400, 0.05), random_boxes(&mut rng, 300, 0.3), same_point, lattice, huge_and_tiny];
     let keep = |i: usize, j: usize| !(i * 7 + j).is_multiple_of(5);
     for first in &sets {
-        let reference =
-            sorted(BroadPhaseMethod::BruteForce.overlapping_pairs(BoxPairs::Within(first), &keep));
+        let reference = sorted(BroadPhaseMethod::BruteForce.overlapping_pairs(BoxPairs::Within(first), &keep));
         for method in BroadPhaseMethod::ALL {
-            assert_eq!(
-                sorted(method.overlapping_pairs(BoxPairs::Within(first), &keep)),
-                reference,
-                "{method:?}"
-            );
+            assert_eq!(sorted(method.overlapping_pairs(BoxPairs::Within(first), &keep)), reference, "{method:?}");
         }
         for second in &sets {
-            let reference = sorted(
-                BroadPhaseMethod::BruteForce
-                    .overlapping_pairs(BoxPairs::Between(first, second), &keep),
-            );
+            let reference =
+                sorted(BroadPhaseMethod::BruteForce.overlapping_pairs(BoxPairs::Between(first, second), &keep));
             for method in BroadPhaseMethod::ALL {
-                let pairs =
-                    sorted(method.overlapping_pairs(BoxPairs::Between(first, second), &keep));
+                let pairs = sorted(method.overlapping_pairs(BoxPairs::Between(first, second), &keep));
                 assert_eq!(pairs, reference, "{method:?}");
             }
         }
     }
     // Empty and single-box inputs.
     for method in BroadPhaseMethod::ALL {
-        assert!(
-            method
-                .overlapping_pairs(BoxPairs::<3>::Within(&[]), &keep)
-                .is_empty()
-        );
-        assert!(
-            method
-                .overlapping_pairs(BoxPairs::Within(&sets[0][..1]), &keep)
-                .is_empty()
-        );
-        assert!(
-            method
-                .overlapping_pairs(BoxPairs::Between(&sets[0], &[]), &keep)
-                .is_empty()
-        );
+        assert!(method.overlapping_pairs(BoxPairs::<3>::Within(&[]), &keep).is_empty());
+        assert!(method.overlapping_pairs(BoxPairs::Within(&sets[0][..1]), &keep).is_empty());
+        assert!(method.overlapping_pairs(BoxPairs::Between(&sets[0], &[]), &keep).is_empty());
     }
 }
 
@@ -692,13 +526,9 @@ fn vertices_at_most_twice_the_radius_apart_are_always_candidates() {
         edges.push([base + 1, base + 2]);
     }
     for method in BroadPhaseMethod::ALL {
-        let candidates =
-            Candidates::build_from_arrays(&vertices, None, 2, &edges, &[], radius, method).unwrap();
+        let candidates = Candidates::build_from_arrays(&vertices, None, 2, &edges, &[], radius, method).unwrap();
         let expected: Vec<_> = (0..edges.len())
-            .map(|e| diffipc::candidates::EdgeVertexCandidate {
-                edge_id: e,
-                vertex_id: 3 * e,
-            })
+            .map(|e| diffipc::candidates::EdgeVertexCandidate { edge_id: e, vertex_id: 3 * e })
             .collect();
         assert_eq!(candidates.ev, expected, "{method:?}");
     }
@@ -710,10 +540,9 @@ fn bad_input_is_an_error() {
     let faces = [[0, 1, 2]];
     let edges = [[0, 1], [1, 2], [2, 0]];
     let method = BroadPhaseMethod::default();
-    let run =
-        |v: &[f64], t1: Option<&[f64]>, dim: usize, e: &[[usize; 2]], f: &[[usize; 3]], r: f64| {
-            Candidates::build_from_arrays(v, t1, dim, e, f, r, method)
-        };
+    let run = |v: &[f64], t1: Option<&[f64]>, dim: usize, e: &[[usize; 2]], f: &[[usize; 3]], r: f64| {
+        Candidates::build_from_arrays(v, t1, dim, e, f, r, method)
+    };
     assert!(run(&vertices, None, 3, &edges, &faces, 0.0).is_ok());
     assert!(
         matches!(run(&vertices, None, 4, &edges, &faces, 0.0), Err(Error::OutOfRange { name, .. }) if name == "dim")
@@ -726,10 +555,7 @@ fn bad_input_is_an_error() {
     );
     let mut nan = vertices;
     nan[4] = f64::NAN;
-    assert!(matches!(
-        run(&nan, None, 3, &edges, &faces, 0.0),
-        Err(Error::NotFinite { index: 4, .. })
-    ));
+    assert!(matches!(run(&nan, None, 3, &edges, &faces, 0.0), Err(Error::NotFinite { index: 4, .. })));
     assert!(
         matches!(run(&vertices, Some(&nan), 3, &edges, &faces, 0.0), Err(Error::NotFinite { name, .. }) if name == "vertices_t1")
     );
@@ -742,10 +568,7 @@ fn bad_input_is_an_error() {
     assert!(
         matches!(run(&vertices, None, 3, &edges, &faces, -1.0), Err(Error::OutOfRange { name, .. }) if name == "inflation_radius")
     );
-    assert!(matches!(
-        run(&vertices, None, 3, &edges, &faces, f64::INFINITY),
-        Err(Error::OutOfRange { .. })
-    ));
+    assert!(matches!(run(&vertices, None, 3, &edges, &faces, f64::INFINITY), Err(Error::OutOfRange { .. })));
     // 2D checks the face indices too, though it pairs no faces.
     assert!(
         matches!(run(&vertices[..6], None, 2, &edges[..1], &[[0, 1, 5]], 0.0), Err(Error::OutOfRange { name, .. }) if name == "faces")

@@ -3,8 +3,8 @@ use std::time::Instant;
 use diffipc::Error;
 use diffipc::ccd::*;
 use diffipc::distance::{
-    EdgeEdgeDistanceType, PointEdgeDistanceType, PointTriangleDistanceType, edge_edge_distance,
-    point_edge_distance, point_point_distance, point_triangle_distance,
+    EdgeEdgeDistanceType, PointEdgeDistanceType, PointTriangleDistanceType, edge_edge_distance, point_edge_distance,
+    point_point_distance, point_triangle_distance,
 };
 use nalgebra::{SVector, Vector2, Vector3};
 
@@ -206,7 +206,9 @@ fn random_trajectories_keep_min_distance_before_the_toi() {
                 let toi = run_query(kind, &x, &with(min_distance, 1.0));
                 // Before the toi the distance never drops below min_distance ...
                 let before = match toi {
-                    Some(toi) => (0..samples).map(|s| toi * s as f64 / samples as f64).filter(|&t| t < toi).collect::<Vec<_>>(),
+                    Some(toi) => {
+                        (0..samples).map(|s| toi * s as f64 / samples as f64).filter(|&t| t < toi).collect::<Vec<_>>()
+                    }
                     None => (0..=samples).map(|s| s as f64 / samples as f64).collect(),
                 };
                 for t in before {
@@ -251,17 +253,22 @@ fn parallel_edges_moving_into_each_other() {
     let (eb0, eb1) = (v3(0.5, 0.0, 1.0), v3(1.5, 0.0, 1.0));
     let down = v3(0.0, 0.0, -1.0);
     let start = Instant::now();
-    let toi = edge_edge_ccd(
-        &ea0, &ea1, &eb0, &eb1, &ea0, &ea1, &(eb0 + 2.0 * down), &(eb1 + 2.0 * down),
-        &curve_options(),
-    )
-    .unwrap()
-    .unwrap();
+    let toi =
+        edge_edge_ccd(&ea0, &ea1, &eb0, &eb1, &ea0, &ea1, &(eb0 + 2.0 * down), &(eb1 + 2.0 * down), &curve_options())
+            .unwrap()
+            .unwrap();
     assert!(toi <= 0.5 && 0.5 - toi < 1e-4, "{toi}");
     assert!(start.elapsed().as_secs_f64() < 10.0);
     // Parallel and sliding past one another without ever closing the gap.
     let toi = edge_edge_ccd(
-        &ea0, &ea1, &eb0, &eb1, &ea0, &ea1, &(eb0 + v3(3.0, 0.0, 0.0)), &(eb1 + v3(3.0, 0.0, 0.0)),
+        &ea0,
+        &ea1,
+        &eb0,
+        &eb1,
+        &ea0,
+        &ea1,
+        &(eb0 + v3(3.0, 0.0, 0.0)),
+        &(eb1 + v3(3.0, 0.0, 0.0)),
         &CcdOptions::default(),
     )
     .unwrap();
@@ -274,18 +281,14 @@ fn zero_length_edge_acts_as_a_point() {
     let p_t0 = v3(0.5, -1.0, 0.0);
     let p_t1 = v3(0.5, 1.0, 0.0);
     let (eb0, eb1) = (v3(0.0, 0.0, 0.0), v3(1.0, 0.0, 0.0));
-    let toi = edge_edge_ccd(&p_t0, &p_t0, &eb0, &eb1, &p_t1, &p_t1, &eb0, &eb1, &CcdOptions::default())
-        .unwrap()
-        .unwrap();
+    let toi =
+        edge_edge_ccd(&p_t0, &p_t0, &eb0, &eb1, &p_t1, &p_t1, &eb0, &eb1, &CcdOptions::default()).unwrap().unwrap();
     assert!((toi - 0.5).abs() < 1e-8 && toi <= 0.5);
     // Both edges collapsed: point-point.
-    let toi = edge_edge_ccd(&p_t0, &p_t0, &eb0, &eb0, &p_t1, &p_t1, &eb0, &eb0, &CcdOptions::default())
-        .unwrap();
+    let toi = edge_edge_ccd(&p_t0, &p_t0, &eb0, &eb0, &p_t1, &p_t1, &eb0, &eb0, &CcdOptions::default()).unwrap();
     assert_eq!(toi, None);
     let q = v3(0.5, 0.0, 0.0);
-    let toi = edge_edge_ccd(&p_t0, &p_t0, &q, &q, &p_t1, &p_t1, &q, &q, &CcdOptions::default())
-        .unwrap()
-        .unwrap();
+    let toi = edge_edge_ccd(&p_t0, &p_t0, &q, &q, &p_t1, &p_t1, &q, &q, &CcdOptions::default()).unwrap().unwrap();
     assert!((toi - 0.5).abs() < 1e-8 && toi <= 0.5);
 }
 
@@ -293,12 +296,10 @@ fn zero_length_edge_acts_as_a_point() {
 fn degenerate_triangle_is_hit_along_its_segment() {
     // A zero-area triangle (all on the x axis) crossed by a point.
     let (t0, t1, t2) = (v3(0.0, 0.0, 0.0), v3(1.0, 0.0, 0.0), v3(2.0, 0.0, 0.0));
-    let toi = point_triangle_ccd(
-        &v3(0.5, -1.0, 0.0), &t0, &t1, &t2, &v3(0.5, 1.0, 0.0), &t0, &t1, &t2,
-        &curve_options(),
-    )
-    .unwrap()
-    .unwrap();
+    let toi =
+        point_triangle_ccd(&v3(0.5, -1.0, 0.0), &t0, &t1, &t2, &v3(0.5, 1.0, 0.0), &t0, &t1, &t2, &curve_options())
+            .unwrap()
+            .unwrap();
     assert!(toi <= 0.5 && 0.5 - toi < 1e-4, "{toi}");
 }
 
@@ -307,7 +308,14 @@ fn coplanar_motion_crossing_an_edge() {
     // The point moves inside the triangle's plane, entering through the edge x = 0 at t = 0.25.
     let (t0, t1, t2) = (v3(0.0, 0.0, 0.0), v3(1.0, 0.0, 0.0), v3(0.0, 0.0, 1.0));
     let toi = point_triangle_ccd(
-        &v3(-0.25, 0.0, 0.25), &t0, &t1, &t2, &v3(0.75, 0.0, 0.25), &t0, &t1, &t2,
+        &v3(-0.25, 0.0, 0.25),
+        &t0,
+        &t1,
+        &t2,
+        &v3(0.75, 0.0, 0.25),
+        &t0,
+        &t1,
+        &t2,
         &CcdOptions::default(),
     )
     .unwrap()
@@ -315,8 +323,14 @@ fn coplanar_motion_crossing_an_edge() {
     assert!(toi <= 0.25 && 0.25 - toi < 1e-8, "{toi}");
     // Coplanar edges crossing in their common plane.
     let toi = edge_edge_ccd(
-        &v3(-1.0, 0.0, 0.0), &v3(1.0, 0.0, 0.0), &v3(0.0, 0.0, -2.0), &v3(0.0, 0.0, -1.0),
-        &v3(-1.0, 0.0, 0.0), &v3(1.0, 0.0, 0.0), &v3(0.0, 0.0, 0.0), &v3(0.0, 0.0, 1.0),
+        &v3(-1.0, 0.0, 0.0),
+        &v3(1.0, 0.0, 0.0),
+        &v3(0.0, 0.0, -2.0),
+        &v3(0.0, 0.0, -1.0),
+        &v3(-1.0, 0.0, 0.0),
+        &v3(1.0, 0.0, 0.0),
+        &v3(0.0, 0.0, 0.0),
+        &v3(0.0, 0.0, 1.0),
         &CcdOptions::default(),
     )
     .unwrap()
@@ -327,12 +341,14 @@ fn coplanar_motion_crossing_an_edge() {
 #[test]
 fn point_edge_in_2d_and_3d() {
     let (e0, e1) = (Vector2::new(-1.0, 0.0), Vector2::new(1.0, 0.0));
-    let toi = point_edge_ccd(&Vector2::new(0.3, -1.0), &e0, &e1, &Vector2::new(0.3, 3.0), &e0, &e1, &CcdOptions::default())
-        .unwrap()
-        .unwrap();
+    let toi =
+        point_edge_ccd(&Vector2::new(0.3, -1.0), &e0, &e1, &Vector2::new(0.3, 3.0), &e0, &e1, &CcdOptions::default())
+            .unwrap()
+            .unwrap();
     assert!(toi <= 0.25 && 0.25 - toi < 1e-8, "{toi}");
-    let toi = point_edge_ccd(&Vector2::new(1.5, -1.0), &e0, &e1, &Vector2::new(1.5, 3.0), &e0, &e1, &CcdOptions::default())
-        .unwrap();
+    let toi =
+        point_edge_ccd(&Vector2::new(1.5, -1.0), &e0, &e1, &Vector2::new(1.5, 3.0), &e0, &e1, &CcdOptions::default())
+            .unwrap();
     assert_eq!(toi, None);
     // Minimum separation in 2D, checked with the distance kernel.
     let (p_t0, p_t1) = (Vector2::new(0.3, -1.0), Vector2::new(0.3, 3.0));
@@ -341,25 +357,45 @@ fn point_edge_in_2d_and_3d() {
     assert!(distance >= 1e-4 * (1.0 - 1e-12) && (0.2475 - toi) < 1e-6, "{toi} {distance}");
     // 3D, the edge moving and rotating onto a static point.
     let p = v3(0.0, 0.0, 0.0);
-    let toi = point_edge_ccd(&p, &v3(-1.0, 1.0, 0.0), &v3(1.0, 1.0, 1.0), &p, &v3(-1.0, -1.0, 0.0), &v3(1.0, -1.0, -1.0), &CcdOptions::default())
-        .unwrap()
-        .unwrap();
+    let toi = point_edge_ccd(
+        &p,
+        &v3(-1.0, 1.0, 0.0),
+        &v3(1.0, 1.0, 1.0),
+        &p,
+        &v3(-1.0, -1.0, 0.0),
+        &v3(1.0, -1.0, -1.0),
+        &CcdOptions::default(),
+    )
+    .unwrap()
+    .unwrap();
     assert!(toi <= 0.5 && 0.5 - toi < 1e-8, "{toi}");
 }
 
 #[test]
 fn point_point_in_2d_and_3d() {
-    let toi = point_point_ccd(&v3(0.0, -1.0, 0.0), &v3(0.0, 1.0, 0.0), &v3(0.0, 1.0, 0.0), &v3(0.0, -1.0, 0.0), &CcdOptions::default())
-        .unwrap()
-        .unwrap();
+    let toi = point_point_ccd(
+        &v3(0.0, -1.0, 0.0),
+        &v3(0.0, 1.0, 0.0),
+        &v3(0.0, 1.0, 0.0),
+        &v3(0.0, -1.0, 0.0),
+        &CcdOptions::default(),
+    )
+    .unwrap()
+    .unwrap();
     assert!(toi <= 0.5 && 0.5 - toi < 1e-8, "{toi}");
     let (p0_t0, p1_t0) = (Vector2::new(0.0, 0.0), Vector2::new(4.0, 0.0));
     let toi = point_point_ccd(&p0_t0, &p1_t0, &p0_t0, &Vector2::new(0.0, 0.0), &with(1.0, 1.0)).unwrap().unwrap();
     let distance = point_point_distance(&p0_t0, &lerp(&p1_t0, &Vector2::new(0.0, 0.0), toi));
     assert!(distance >= 1.0 * (1.0 - 1e-12) && 0.75 - toi < 1e-6, "{toi}");
     // Passing side by side, 0.1 apart.
-    let toi = point_point_ccd(&v3(0.0, -1.0, 0.0), &v3(0.1, 1.0, 0.0), &v3(0.0, 1.0, 0.0), &v3(0.1, -1.0, 0.0), &CcdOptions::default())
-        .unwrap();
+    let toi = point_point_ccd(
+        &v3(0.0, -1.0, 0.0),
+        &v3(0.1, 1.0, 0.0),
+        &v3(0.0, 1.0, 0.0),
+        &v3(0.1, -1.0, 0.0),
+        &CcdOptions::default(),
+    )
+    .unwrap();
     assert_eq!(toi, None);
 }
 
@@ -387,8 +423,18 @@ fn iteration_cap_ends_quickly_with_a_conservative_collision() {
     let (a0, a1) = (v3(0.0, 0.0, 0.0), v3(1.0, 0.0, 0.0));
     let start = Instant::now();
     let options = CcdOptions { max_iterations: 10_000, tolerance: 1e-12, ..with(0.0, 1.0) };
-    let toi = edge_edge_ccd(&a0, &a1, &v3(0.5, 0.0, 0.0), &v3(0.5, 0.0, 1.0), &a0, &a1, &v3(0.5, 0.0, 1e-9), &v3(0.5, 0.0, 1.0), &options)
-        .unwrap();
+    let toi = edge_edge_ccd(
+        &a0,
+        &a1,
+        &v3(0.5, 0.0, 0.0),
+        &v3(0.5, 0.0, 1.0),
+        &a0,
+        &a1,
+        &v3(0.5, 0.0, 1e-9),
+        &v3(0.5, 0.0, 1.0),
+        &options,
+    )
+    .unwrap();
     assert_eq!(toi, Some(0.0));
     assert!(start.elapsed().as_secs_f64() < 1.0);
 }

@@ -106,7 +106,11 @@ fn every_broad_phase_gives_the_same_set() {
 #[test]
 fn minimum_distance_equals_ipctk() {
     // ipctk's compute_minimum_distance (squared, thickness not subtracted).
-    for (case, expected) in [(bunny(), 4.39958316484019011e-09), (two_cubes(), 4.00220408622374124e-05), (sphere(), 1.06159695843056919e-07)] {
+    for (case, expected) in [
+        (bunny(), 4.39958316484019011e-09),
+        (two_cubes(), 4.00220408622374124e-05),
+        (sphere(), 1.06159695843056919e-07),
+    ] {
         let c = build(&case, case.dmin, false);
         let d = c.compute_minimum_distance(&case.mesh, &case.vertices).unwrap();
         assert!((d - expected).abs() <= 1e-12 * expected, "{d} vs {expected}");
@@ -223,7 +227,8 @@ fn bad_input_is_an_error_naming_the_argument() {
     assert_eq!(name(e), "use_improved_max_approximator");
     let mut candidates = diffipc::candidates::Candidates::new();
     candidates.fv.push(diffipc::candidates::FaceVertexCandidate { face_id: 10_000, vertex_id: 0 });
-    let e = Collisions::from_candidates(&candidates, &case.mesh, &case.vertices, 0.1, 0.0, Default::default()).unwrap_err();
+    let e =
+        Collisions::from_candidates(&candidates, &case.mesh, &case.vertices, 0.1, 0.0, Default::default()).unwrap_err();
     assert_eq!(name(e), "candidates.fv");
 }
 
@@ -251,7 +256,10 @@ fn improved_max_approximator_counts_equal_ipctk() {
     let table = [
         (bunny(), [[9, 947, 6462, 1317], [9, 1152, 6554, 1317], [9, 960, 6525, 1326], [9, 1167, 6615, 1326]]),
         (two_cubes(), [[104, 116, 261, 42], [104, 141, 252, 42], [104, 116, 261, 42], [104, 141, 252, 42]]),
-        (sphere(), [[310, 1580, 10365, 360], [274, 2080, 10527, 360], [310, 1580, 10396, 360], [274, 2088, 10562, 360]]),
+        (
+            sphere(),
+            [[310, 1580, 10365, 360], [274, 2080, 10527, 360], [310, 1580, 10396, 360], [274, 2088, 10562, 360]],
+        ),
     ];
     for (case, expected) in table {
         let got = [
@@ -268,7 +276,8 @@ fn improved_max_approximator_counts_equal_ipctk() {
 fn improved_max_approximator_gives_integer_weights_without_area_weighting() {
     let case = bunny();
     let c = improved(&case, 0.0, false);
-    let weights = c.vv().iter().map(|x| x.weight).chain(c.ev().iter().map(|x| x.weight)).chain(c.ee().iter().map(|x| x.weight));
+    let weights =
+        c.vv().iter().map(|x| x.weight).chain(c.ev().iter().map(|x| x.weight)).chain(c.ee().iter().map(|x| x.weight));
     let mut negative = 0;
     for w in weights {
         assert!(w == w.round() && w != 0.0, "{w}");
@@ -305,8 +314,15 @@ fn improved_point_above_a_closed_fan_vertex_counts_the_vertex_once() {
     let spokes = [0, 1, 3, 5, 7];
     assert_eq!(mesh.edges(), [[0, 1], [0, 2], [1, 2], [0, 3], [2, 3], [0, 4], [3, 4], [0, 5], [1, 5], [4, 5]]);
     for (area_weighting, vv, ev) in [(false, 6.0, -1.0), (true, 1.5, -0.25)] {
-        let c = Collisions::build_with_options(&mesh, &x, 0.1, 0.0, BroadPhaseMethod::BruteForce, improved_options(area_weighting))
-            .unwrap();
+        let c = Collisions::build_with_options(
+            &mesh,
+            &x,
+            0.1,
+            0.0,
+            BroadPhaseMethod::BruteForce,
+            improved_options(area_weighting),
+        )
+        .unwrap();
         assert_eq!(counts(&c), [1, 5, 0, 0]);
         assert_eq!((c.vv()[0].vertex_ids, c.vv()[0].weight), ([0, 6], vv));
         for (collision, edge) in c.ev().iter().zip(spokes) {
@@ -333,7 +349,9 @@ fn improved_point_above_an_open_fan_subtracts_interior_spokes_only() {
     rest.extend([0.0, 0.01, 0.0]);
     let faces = vec![[0, 1, 2], [0, 2, 3], [0, 3, 4]];
     let mesh = CollisionMesh::new(rest.clone(), 3, edges(&faces), faces).unwrap();
-    let c = Collisions::build_with_options(&mesh, &rest, 0.1, 0.0, BroadPhaseMethod::BruteForce, improved_options(false)).unwrap();
+    let c =
+        Collisions::build_with_options(&mesh, &rest, 0.1, 0.0, BroadPhaseMethod::BruteForce, improved_options(false))
+            .unwrap();
     let ev: Vec<_> = c.ev().iter().map(|x| (mesh.edges()[x.edge_id], x.vertex_id, x.weight)).collect();
     assert_eq!(ev, [([0, 2], 5, -1.0), ([0, 3], 5, -1.0)]);
     assert_eq!((c.vv().len(), c.vv()[0].vertex_ids, c.vv()[0].weight), (1, [0, 5], 4.0));
@@ -364,7 +382,8 @@ fn improved_cone_tips_give_one_negative_vertex_vertex_collision() {
     // ipctk: the only collision is vv (0, 6) of weight -9 (plain IPC: 4 + 5 + 20 = 29 copies;
     // the approximator is not exact for edge-edge near two vertices, as in ipctk).
     let (mesh, x) = cones();
-    let c = Collisions::build_with_options(&mesh, &x, 0.1, 0.0, BroadPhaseMethod::default(), improved_options(false)).unwrap();
+    let c = Collisions::build_with_options(&mesh, &x, 0.1, 0.0, BroadPhaseMethod::default(), improved_options(false))
+        .unwrap();
     assert_eq!(counts(&c), [1, 0, 0, 0]);
     assert_eq!((c.vv()[0].vertex_ids, c.vv()[0].weight), ([0, 6], -9.0));
 }
@@ -388,12 +407,17 @@ fn improved_nearly_parallel_edges_keep_their_mollifier() {
     // (8, 0, EA_EB1) -1; ev (3; 5) 1, (8; 0) 1, (8; 1) 1; fv (1; 5) 1.
     let (mesh, x) = nearly_parallel_edge_over_a_fan();
     assert_eq!(mesh.edges(), [[0, 1], [0, 2], [1, 2], [0, 3], [2, 3], [0, 4], [1, 4], [3, 4], [5, 6], [5, 7], [6, 7]]);
-    let c = Collisions::build_with_options(&mesh, &x, 0.1, 0.0, BroadPhaseMethod::default(), improved_options(false)).unwrap();
+    let c = Collisions::build_with_options(&mesh, &x, 0.1, 0.0, BroadPhaseMethod::default(), improved_options(false))
+        .unwrap();
     let mut ee: Vec<_> = c
         .ee()
         .iter()
         .map(|x| {
-            let (a, b) = if x.dtype == EA_EB { (x.edge0_id.min(x.edge1_id), x.edge0_id.max(x.edge1_id)) } else { (x.edge0_id, x.edge1_id) };
+            let (a, b) = if x.dtype == EA_EB {
+                (x.edge0_id.min(x.edge1_id), x.edge0_id.max(x.edge1_id))
+            } else {
+                (x.edge0_id, x.edge1_id)
+            };
             (a, b, x.dtype, x.weight)
         })
         .collect();
@@ -429,8 +453,15 @@ fn improved_two_dimensional_star_counts_the_shared_vertex_once() {
     // 0.8 = a_1 / 2 and 1.0553583514617204 = a_4 / 2.
     let (mesh, x) = star_2d();
     for (area_weighting, vv, ev) in [(false, 1.0, 1.0), (true, 0.8000000000000003, 1.0553583514617204)] {
-        let c = Collisions::build_with_options(&mesh, &x, 0.1, 0.0, BroadPhaseMethod::default(), improved_options(area_weighting))
-            .unwrap();
+        let c = Collisions::build_with_options(
+            &mesh,
+            &x,
+            0.1,
+            0.0,
+            BroadPhaseMethod::default(),
+            improved_options(area_weighting),
+        )
+        .unwrap();
         assert_eq!(counts(&c), [1, 1, 0, 0]);
         assert_eq!(c.vv()[0].vertex_ids, [1, 4]);
         assert_eq!((c.ev()[0].edge_id, c.ev()[0].vertex_id), (1, 4));

@@ -67,7 +67,8 @@ fn a_singular_positive_semi_definite_matrix_is_kept_to_rounding_error() {
 
 #[test]
 fn fixed_and_dynamic_matrices_project_alike() {
-    let a = SMatrix::<f64, 9, 9>::from_fn(|i, j| (((i + 1) * (j + 1)) % 7) as f64 - 3.0 + if i == j { -2.0 } else { 0.0 });
+    let a =
+        SMatrix::<f64, 9, 9>::from_fn(|i, j| (((i + 1) * (j + 1)) % 7) as f64 - 3.0 + if i == j { -2.0 } else { 0.0 });
     let dynamic = DMatrix::from_column_slice(9, 9, a.as_slice());
     for method in [PSDProjectionMethod::Clamp, PSDProjectionMethod::Abs] {
         let fixed = project_to_psd(&a, method);

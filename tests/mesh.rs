@@ -178,13 +178,21 @@ fn malformed_ply_files_are_errors_not_panics() {
     assert_mesh_file_error(io::parse_ply(b"plx\n"), "not a PLY");
     assert_mesh_file_error(io::parse_ply(b"ply\nformat ascii 1.0\nelement vertex 1\n"), "end_header");
     assert_mesh_file_error(io::parse_ply(b"ply\nformat ebcdic 1.0\nend_header\n"), "unknown format");
-    assert_mesh_file_error(io::parse_ply(b"ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n"), "known type");
-    assert_mesh_file_error(io::parse_ply(b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n0\n"), "x, y and z");
+    assert_mesh_file_error(
+        io::parse_ply(b"ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n"),
+        "known type",
+    );
+    assert_mesh_file_error(
+        io::parse_ply(b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n0\n"),
+        "x, y and z",
+    );
     // A header claiming 10^18 vertices over no data fails fast instead of allocating.
     let huge = b"ply\nformat binary_little_endian 1.0\nelement vertex 1000000000000000000\nproperty double x\n\
                  property double y\nproperty double z\nend_header\n";
     assert_mesh_file_error(io::parse_ply(huge), "truncated");
-    assert!(matches!(io::read_ply(data("no-such-file.ply")), Err(Error::MeshFile { path, .. }) if path.ends_with("no-such-file.ply")));
+    assert!(
+        matches!(io::read_ply(data("no-such-file.ply")), Err(Error::MeshFile { path, .. }) if path.ends_with("no-such-file.ply"))
+    );
     assert_mesh_file_error(io::read_mesh("mesh.stl"), "unknown mesh format");
 }
 
@@ -224,10 +232,22 @@ fn edges_come_in_ipctk_order_sorted_by_larger_then_smaller_index() {
 fn bunny_areas_equal_ipctk() {
     let mesh = collision_mesh(&io::read_ply(data("bunny.ply")).unwrap());
     // Printed by ipctk 1.6.1's CollisionMesh(V, edges(F), F).vertex_areas / edge_areas.
-    for (v, expected) in [(0, 0.0009666054864172258), (1, 0.00043347524788178786), (2, 0.0003871082681486917), (1000, 0.0009738959602607299), (2502, 0.0008974974045495392)] {
+    for (v, expected) in [
+        (0, 0.0009666054864172258),
+        (1, 0.00043347524788178786),
+        (2, 0.0003871082681486917),
+        (1000, 0.0009738959602607299),
+        (2502, 0.0008974974045495392),
+    ] {
         assert_close(mesh.vertex_area(v), expected, 1e-12);
     }
-    for (e, expected) in [(0, 0.00018548603426723736), (1, 0.00018983830369473349), (2, 0.00017572983611531897), (5000, 0.0003252081785363534), (7502, 0.00020926040347489657)] {
+    for (e, expected) in [
+        (0, 0.00018548603426723736),
+        (1, 0.00018983830369473349),
+        (2, 0.00017572983611531897),
+        (5000, 0.0003252081785363534),
+        (7502, 0.00020926040347489657),
+    ] {
         assert_close(mesh.edge_area(e), expected, 1e-12);
     }
     let total = 1.7198667091928552;
@@ -264,7 +284,10 @@ fn codimensional_edges_and_points_weigh_by_length_and_one() {
     mesh.edge_areas().iter().zip(expected).for_each(|(&a, b)| assert_close(a, b, 1e-15));
     assert_eq!(mesh.codim_vertices(), &[6]);
     assert_eq!(mesh.codim_edges(), &[3, 4]);
-    assert_eq!(mesh.vertex_vertex_adjacencies().to_vecs(), vec![vec![1, 2], vec![0, 2], vec![0, 1, 3], vec![2], vec![5], vec![4], vec![]]);
+    assert_eq!(
+        mesh.vertex_vertex_adjacencies().to_vecs(),
+        vec![vec![1, 2], vec![0, 2], vec![0, 1, 3], vec![2], vec![5], vec![4], vec![]]
+    );
     assert_eq!(mesh.vertex_edge_adjacencies().neighbors(2), &[1, 2, 3]);
     assert_eq!(mesh.faces_to_edges(), &[[0, 1, 2]]);
 
@@ -295,26 +318,48 @@ fn bad_collision_mesh_input_names_the_argument() {
     let triangle = vec![[0, 1, 2]];
     let edges = mesh::edges(&triangle);
     match CollisionMesh::new(positions.clone(), 3, vec![[0, 1], [1, 3]], vec![]) {
-        Err(Error::IndexOutOfRange { name, index, value, len }) => assert_eq!((name.as_str(), index, value, len), ("edges", 1, 3, 3)),
+        Err(Error::IndexOutOfRange { name, index, value, len }) => {
+            assert_eq!((name.as_str(), index, value, len), ("edges", 1, 3, 3))
+        }
         other => panic!("{other:?}"),
     }
     match CollisionMesh::new(positions.clone(), 3, edges.clone(), vec![[0, 1, 2], [2, 1, 9]]) {
-        Err(Error::IndexOutOfRange { name, index, value, .. }) => assert_eq!((name.as_str(), index, value), ("faces", 1, 9)),
+        Err(Error::IndexOutOfRange { name, index, value, .. }) => {
+            assert_eq!((name.as_str(), index, value), ("faces", 1, 9))
+        }
         other => panic!("{other:?}"),
     }
     let mut nan = positions.clone();
     nan[4] = f64::NAN;
-    assert!(matches!(CollisionMesh::new(nan, 3, edges.clone(), triangle.clone()), Err(Error::NotFinite { index: 4, .. })));
+    assert!(matches!(
+        CollisionMesh::new(nan, 3, edges.clone(), triangle.clone()),
+        Err(Error::NotFinite { index: 4, .. })
+    ));
     let mut infinite = positions.clone();
     infinite[0] = f64::NEG_INFINITY;
-    assert!(matches!(CollisionMesh::new(infinite, 3, edges.clone(), triangle.clone()), Err(Error::NotFinite { index: 0, .. })));
-    assert!(matches!(CollisionMesh::new(positions[..8].to_vec(), 3, vec![], vec![]), Err(Error::Shape { name, .. }) if name == "rest_positions"));
-    assert!(matches!(CollisionMesh::new(positions.clone(), 4, vec![], vec![]), Err(Error::OutOfRange { name, .. }) if name == "dim"));
+    assert!(matches!(
+        CollisionMesh::new(infinite, 3, edges.clone(), triangle.clone()),
+        Err(Error::NotFinite { index: 0, .. })
+    ));
+    assert!(
+        matches!(CollisionMesh::new(positions[..8].to_vec(), 3, vec![], vec![]), Err(Error::Shape { name, .. }) if name == "rest_positions")
+    );
+    assert!(
+        matches!(CollisionMesh::new(positions.clone(), 4, vec![], vec![]), Err(Error::OutOfRange { name, .. }) if name == "dim")
+    );
     let repeated = CollisionMesh::new(positions.clone(), 3, edges.clone(), vec![[0, 1, 2], [1, 1, 2]]);
-    assert!(matches!(&repeated, Err(Error::OutOfRange { name, reason }) if name == "faces" && reason.contains("row 1")), "{repeated:?}");
-    assert!(matches!(CollisionMesh::new(positions.clone(), 3, vec![[2, 2]], vec![]), Err(Error::OutOfRange { name, .. }) if name == "edges"));
+    assert!(
+        matches!(&repeated, Err(Error::OutOfRange { name, reason }) if name == "faces" && reason.contains("row 1")),
+        "{repeated:?}"
+    );
+    assert!(
+        matches!(CollisionMesh::new(positions.clone(), 3, vec![[2, 2]], vec![]), Err(Error::OutOfRange { name, .. }) if name == "edges")
+    );
     let missing = CollisionMesh::new(positions.clone(), 3, vec![[0, 1]], triangle.clone());
-    assert!(matches!(&missing, Err(Error::OutOfRange { name, reason }) if name == "edges" && reason.contains("[1, 2]")), "{missing:?}");
+    assert!(
+        matches!(&missing, Err(Error::OutOfRange { name, reason }) if name == "edges" && reason.contains("[1, 2]")),
+        "{missing:?}"
+    );
 
     let mesh = CollisionMesh::new(positions.clone(), 3, edges, triangle).unwrap();
     assert!(mesh.check_vertices("vertices", &positions).is_ok());
@@ -345,7 +390,10 @@ fn a_full_mesh_keeps_only_the_referenced_vertices_in_order() {
     let gradient: Vec<f64> = (1..=9).map(f64::from).collect();
     assert_eq!(mesh.to_full_dof(&gradient).unwrap(), vec![0., 0., 0., 1., 2., 3., 4., 5., 6., 0., 0., 0., 7., 8., 9.]);
     assert!(matches!(mesh.vertices(&full[..12]), Err(Error::Shape { name, .. }) if name == "full_positions"));
-    assert!(matches!(CollisionMesh::from_full_mesh(&full, 3, &[[0, 5]], &[]), Err(Error::IndexOutOfRange { value: 5, len: 5, .. })));
+    assert!(matches!(
+        CollisionMesh::from_full_mesh(&full, 3, &[[0, 5]], &[]),
+        Err(Error::IndexOutOfRange { value: 5, len: 5, .. })
+    ));
 }
 
 #[test]
@@ -355,7 +403,10 @@ fn two_cubes_as_a_full_mesh_drop_their_18_unreferenced_vertices() {
     assert_eq!(direct.codim_vertices().len(), 18);
     let mesh = CollisionMesh::from_full_mesh(&file.vertices, 3, &mesh::edges(&file.faces), &file.faces).unwrap();
     // ipctk 1.6.1's build_from_full_mesh: 244 vertices of 262, 720 edges, total area below.
-    assert_eq!((mesh.num_vertices(), mesh.full_num_vertices(), mesh.num_edges(), mesh.num_faces()), (244, 262, 720, 480));
+    assert_eq!(
+        (mesh.num_vertices(), mesh.full_num_vertices(), mesh.num_edges(), mesh.num_faces()),
+        (244, 262, 720, 480)
+    );
     assert!(mesh.codim_vertices().is_empty());
     assert_close(mesh.vertex_areas().iter().sum(), 11.625327530601078, 1e-12);
 }
@@ -409,7 +460,9 @@ fn tetrahedra_give_their_closed_outward_boundary_without_interior_vertices() {
     assert!(mesh.edge_face_adjacencies().to_vecs().iter().all(|faces| faces.len() == 2), "closed");
     assert_eq!(mesh.num_vertices() + mesh.num_faces(), mesh.num_edges() + 2, "Euler characteristic 2");
     assert_close(mesh.vertex_areas().iter().sum(), 24.0, 1e-14);
-    assert!(matches!(CollisionMesh::from_tetrahedra(&positions, &[[0, 1, 2, 99]]), Err(Error::IndexOutOfRange { name, .. }) if name == "tetrahedra"));
+    assert!(
+        matches!(CollisionMesh::from_tetrahedra(&positions, &[[0, 1, 2, 99]]), Err(Error::IndexOutOfRange { name, .. }) if name == "tetrahedra")
+    );
     assert!(matches!(CollisionMesh::from_tetrahedra(&positions, &[[0, 1, 1, 2]]), Err(Error::OutOfRange { .. })));
 }
 
@@ -454,7 +507,10 @@ fn generated_surfaces_have_the_documented_sizes_and_are_closed_and_outward() {
     ] {
         assert_eq!(mesh.num_vertices(), vertices);
         let collision = collision_mesh(&mesh);
-        assert_eq!(collision.num_vertices() as i64 - collision.num_edges() as i64 + collision.num_faces() as i64, euler);
+        assert_eq!(
+            collision.num_vertices() as i64 - collision.num_edges() as i64 + collision.num_faces() as i64,
+            euler
+        );
         assert!(collision.edge_face_adjacencies().to_vecs().iter().all(|faces| faces.len() == 2));
         assert!(signed_volume(&mesh) > 0.0);
     }

@@ -63,9 +63,17 @@ fn check_case_with(case: &Case, table: &[Expected], use_improved_max_approximato
     let b = BarrierPotential::new(case.dhat).unwrap();
     for expected in table {
         let dmin = if expected.dmin { case.dmin } else { 0.0 };
-        let options = CollisionSetOptions { use_area_weighting: expected.area_weighting, use_improved_max_approximator };
-        let c = Collisions::build_with_options(&case.mesh, &case.vertices, case.dhat, dmin, BroadPhaseMethod::default(), options)
-            .unwrap();
+        let options =
+            CollisionSetOptions { use_area_weighting: expected.area_weighting, use_improved_max_approximator };
+        let c = Collisions::build_with_options(
+            &case.mesh,
+            &case.vertices,
+            case.dhat,
+            dmin,
+            BroadPhaseMethod::default(),
+            options,
+        )
+        .unwrap();
         let what = format!("dmin {dmin}, area weighting {}", expected.area_weighting);
         close(b.value(&c, &case.mesh, &case.vertices).unwrap(), expected.value, &format!("value, {what}"));
         let g = b.gradient(&c, &case.mesh, &case.vertices).unwrap();
@@ -166,7 +174,8 @@ fn assembled_gradient_and_hessian_match_finite_differences() {
 fn autodiff_assembly_equals_handwritten() {
     let (mesh, x, c) = small_scene();
     let cubes = two_cubes();
-    let cubes_collisions = Collisions::build(&cubes.mesh, &cubes.vertices, cubes.dhat, cubes.dmin, BroadPhaseMethod::default()).unwrap();
+    let cubes_collisions =
+        Collisions::build(&cubes.mesh, &cubes.vertices, cubes.dhat, cubes.dmin, BroadPhaseMethod::default()).unwrap();
     for (mesh, x, c, dhat) in [(&mesh, &x, &c, 0.2), (&cubes.mesh, &cubes.vertices, &cubes_collisions, cubes.dhat)] {
         let hand = BarrierPotential::new(dhat).unwrap();
         let auto = hand.with_derivatives(Derivatives::Autodiff);
@@ -189,7 +198,13 @@ fn projected_hessians_are_positive_semidefinite() {
     let (mesh, x, c) = small_scene();
     let b = BarrierPotential::new(0.2).unwrap();
     let none = b.hessian(&c, &mesh, &x, PSDProjectionMethod::None).unwrap().to_dense();
-    let none_min = none.self_adjoint_eigen(faer::Side::Lower).unwrap().S().column_vector().iter().fold(f64::INFINITY, |m, &v| m.min(v));
+    let none_min = none
+        .self_adjoint_eigen(faer::Side::Lower)
+        .unwrap()
+        .S()
+        .column_vector()
+        .iter()
+        .fold(f64::INFINITY, |m, &v| m.min(v));
     assert!(none_min < 0.0, "the scene should have an indefinite barrier Hessian");
     for psd in [PSDProjectionMethod::Clamp, PSDProjectionMethod::Abs] {
         let h = b.hessian(&c, &mesh, &x, psd).unwrap().to_dense();
@@ -289,8 +304,24 @@ fn improved_hand_made_cases_equal_ipctk() {
     // (mesh, positions, dmin, area weighting, value, |gradient|, |Hessian|_F), dhat 0.1.
     let table = [
         (&cone_mesh, &cone_x, 0.0, false, -4.01507854403208853e-03, 2.66754666785173344e-01, 6.17722710037654892e+01),
-        (&parallel_mesh, &parallel_x, 0.0, false, 2.64371518504653326e-03, 1.30177858557410958e-01, 1.65967426396872320e+01),
-        (&parallel_mesh, &parallel_x, 0.002, true, 6.63101842043395330e-04, 3.43137356924723552e-02, 4.46441582128164249e+00),
+        (
+            &parallel_mesh,
+            &parallel_x,
+            0.0,
+            false,
+            2.64371518504653326e-03,
+            1.30177858557410958e-01,
+            1.65967426396872320e+01,
+        ),
+        (
+            &parallel_mesh,
+            &parallel_x,
+            0.002,
+            true,
+            6.63101842043395330e-04,
+            3.43137356924723552e-02,
+            4.46441582128164249e+00,
+        ),
         (&star_mesh, &star_x, 0.0, false, 5.67016433708101382e-04, 3.06362910538092933e-02, 1.87734690250832070e+00),
         (&star_mesh, &star_x, 0.0, true, 5.29365609484599249e-04, 2.86250856345263045e-02, 1.70871993933765021e+00),
     ];

@@ -1,5 +1,7 @@
 use diffipc::scalar::{Energy, Handwritten, Scalar};
-use diffipc::verify::{CheckOptions, KernelReport, Report, Sample, Tolerances, builtin_report, finite_difference_steps};
+use diffipc::verify::{
+    CheckOptions, KernelReport, Report, Sample, Tolerances, builtin_report, finite_difference_steps,
+};
 use nalgebra::{SMatrix, SVector};
 
 /// 21 samples meet every (case, scale) pair of the 7-case stencil generators once; the test
@@ -20,7 +22,9 @@ fn every_builtin_kernel_is_within_tolerance() {
     let names: Vec<&str> = report.rows.iter().map(|row| row.name.as_str()).collect();
     let unique: std::collections::HashSet<&str> = names.iter().copied().collect();
     assert_eq!((unique.len(), names.len()), (41, 41), "{names:?}");
-    for name in ["point-triangle distance (P_E1)", "edge-edge distance (EA_EB0)", "point-edge distance 2D (AUTO)", "mollifier"] {
+    for name in
+        ["point-triangle distance (P_E1)", "edge-edge distance (EA_EB0)", "point-edge distance 2D (AUTO)", "mollifier"]
+    {
         assert!(names.contains(&name), "{name} missing from {names:?}");
     }
 }
@@ -88,14 +92,22 @@ fn a_wrong_or_nan_kernel_is_a_failing_row() {
 fn a_sample_without_finite_differences_is_still_checked_against_autodiff() {
     let x = SVector::<f64, 2>::new(0.5, 2.0);
     let no_differences = Sample { autodiff_vs_finite_difference: None, ..Sample::new(x, CheckOptions::default()) };
-    let wrong = KernelReport::handwritten_at("wrong gradient", &WrongGradient, &[Sample::new(x, CheckOptions::default()), no_differences]);
+    let wrong = KernelReport::handwritten_at(
+        "wrong gradient",
+        &WrongGradient,
+        &[Sample::new(x, CheckOptions::default()), no_differences],
+    );
     assert_eq!((wrong.samples, wrong.finite_difference_samples), (2, 1));
     assert!(!wrong.within(&Tolerances::default()));
     // A row that compares autodiff with differences nowhere has not checked autodiff.
-    let unchecked = KernelReport::handwritten_at("no differences", &NanHessian, &[Sample {
-        autodiff_vs_finite_difference: None,
-        ..Sample::new(SVector::<f64, 1>::new(1.0), CheckOptions::default())
-    }]);
+    let unchecked = KernelReport::handwritten_at(
+        "no differences",
+        &NanHessian,
+        &[Sample {
+            autodiff_vs_finite_difference: None,
+            ..Sample::new(SVector::<f64, 1>::new(1.0), CheckOptions::default())
+        }],
+    );
     assert_eq!(unchecked.finite_difference_samples, 0);
     assert!(!unchecked.within(&Tolerances::default()));
     assert!(Report { rows: vec![unchecked] }.to_string().contains("no differences"));

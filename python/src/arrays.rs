@@ -41,7 +41,10 @@ pub fn vector<'py, const N: usize>(py: Python<'py>, v: &SVector<f64, N>) -> Boun
 }
 
 /// A matrix as a 2-D C-ordered numpy array.
-pub fn matrix<'py, const R: usize, const C: usize>(py: Python<'py>, m: &SMatrix<f64, R, C>) -> Bound<'py, PyArray2<f64>> {
+pub fn matrix<'py, const R: usize, const C: usize>(
+    py: Python<'py>,
+    m: &SMatrix<f64, R, C>,
+) -> Bound<'py, PyArray2<f64>> {
     let row_major: Vec<f64> = m.transpose().as_slice().to_vec();
     PyArray1::from_vec(py, row_major).reshape([R, C]).expect("R * C entries reshape to (R, C)")
 }
@@ -49,9 +52,9 @@ pub fn matrix<'py, const R: usize, const C: usize>(py: Python<'py>, m: &SMatrix<
 /// Reads an (N, d) array of finite coordinates (any real dtype and memory order) as a flat
 /// row-major vector; `dims` lists the accepted d. Returns the values and d.
 pub fn positions(name: &str, obj: &Bound<'_, PyAny>, dims: &[usize]) -> PyResult<(Vec<f64>, usize)> {
-    let array: numpy::PyArrayLike2<'_, f64, numpy::AllowTypeChange> = obj
-        .extract()
-        .map_err(|_| PyValueError::new_err(format!("{name}: expected a 2-D array of shape (num_vertices, dim) of numbers")))?;
+    let array: numpy::PyArrayLike2<'_, f64, numpy::AllowTypeChange> = obj.extract().map_err(|_| {
+        PyValueError::new_err(format!("{name}: expected a 2-D array of shape (num_vertices, dim) of numbers"))
+    })?;
     let [rows, cols] = [array.shape()[0], array.shape()[1]];
     if !dims.contains(&cols) {
         return Err(PyValueError::new_err(format!(
@@ -108,7 +111,10 @@ pub fn positions_to_numpy<'py>(py: Python<'py>, values: &[f64], dim: usize) -> P
 }
 
 /// Index rows as an (M, W) int64 numpy array.
-pub fn indices_to_numpy<'py, const W: usize>(py: Python<'py>, rows: &[[usize; W]]) -> PyResult<Bound<'py, PyArray2<i64>>> {
+pub fn indices_to_numpy<'py, const W: usize>(
+    py: Python<'py>,
+    rows: &[[usize; W]],
+) -> PyResult<Bound<'py, PyArray2<i64>>> {
     let flat: Vec<i64> = rows.iter().flatten().map(|&i| i as i64).collect();
     PyArray1::from_vec(py, flat).reshape([rows.len(), W])
 }

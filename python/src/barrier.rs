@@ -67,11 +67,26 @@ macro_rules! barrier_class {
     };
 }
 
-barrier_class!(ClampedLogBarrier, "Clamped log barrier (Li et al. 2020): b(d) = -(d - dhat)^2 ln(d / dhat) on 0 < d < dhat, 0 beyond, +inf at d <= 0.");
-barrier_class!(NormalizedClampedLogBarrier, "Normalized clamped log barrier (Li et al. 2023): b(d) = -(d/dhat - 1)^2 ln(d/dhat) on 0 < d < dhat, 0 beyond; unitless.");
-barrier_class!(ClampedLogSqBarrier, "Clamped log-squared barrier (Huang et al. 2024): b(d) = (d - dhat)^2 ln^2(d / dhat) on 0 < d < dhat, 0 beyond.");
-barrier_class!(CubicBarrier, "Cubic barrier (Ando 2024): b(d) = -2/(3 dhat) (d - dhat)^3 on d < dhat, 0 beyond (finite, continued below 0).");
-barrier_class!(TwoStageBarrier, "Two-stage barrier (Chen et al. 2025): -dhat^2/4 (ln(2d/dhat) - 1/2) on 0 < d < dhat/2, (dhat - d)^2 / 2 on dhat/2 <= d < dhat, 0 beyond; C^2 at dhat/2.");
+barrier_class!(
+    ClampedLogBarrier,
+    "Clamped log barrier (Li et al. 2020): b(d) = -(d - dhat)^2 ln(d / dhat) on 0 < d < dhat, 0 beyond, +inf at d <= 0."
+);
+barrier_class!(
+    NormalizedClampedLogBarrier,
+    "Normalized clamped log barrier (Li et al. 2023): b(d) = -(d/dhat - 1)^2 ln(d/dhat) on 0 < d < dhat, 0 beyond; unitless."
+);
+barrier_class!(
+    ClampedLogSqBarrier,
+    "Clamped log-squared barrier (Huang et al. 2024): b(d) = (d - dhat)^2 ln^2(d / dhat) on 0 < d < dhat, 0 beyond."
+);
+barrier_class!(
+    CubicBarrier,
+    "Cubic barrier (Ando 2024): b(d) = -2/(3 dhat) (d - dhat)^3 on d < dhat, 0 beyond (finite, continued below 0)."
+);
+barrier_class!(
+    TwoStageBarrier,
+    "Two-stage barrier (Chen et al. 2025): -dhat^2/4 (ln(2d/dhat) - 1/2) on 0 < d < dhat/2, (dhat - d)^2 / 2 on dhat/2 <= d < dhat, 0 beyond; C^2 at dhat/2."
+);
 
 /// The core barrier named by a Python barrier object (one of the five classes above).
 pub fn barrier_kind(obj: &Bound<'_, PyAny>) -> PyResult<core::BarrierKind> {

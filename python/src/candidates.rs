@@ -69,7 +69,10 @@ impl BroadPhaseMethod {
 /// The broad-phase method of a call: `broad_phase_method`, or IPC Toolkit 1.6's
 /// `broad_phase=` object (any object with a `broad_phase_method` attribute, e.g.
 /// `diffipc.HashGrid()`), or the default hash grid.
-pub fn method_of(broad_phase_method: Option<BroadPhaseMethod>, broad_phase: Option<&Bound<'_, PyAny>>) -> PyResult<bp::BroadPhaseMethod> {
+pub fn method_of(
+    broad_phase_method: Option<BroadPhaseMethod>,
+    broad_phase: Option<&Bound<'_, PyAny>>,
+) -> PyResult<bp::BroadPhaseMethod> {
     if let Some(m) = broad_phase_method {
         return Ok(m.into());
     }
@@ -78,7 +81,9 @@ pub fn method_of(broad_phase_method: Option<BroadPhaseMethod>, broad_phase: Opti
         Some(obj) if obj.is_none() => Ok(bp::BroadPhaseMethod::HashGrid),
         Some(obj) => {
             let method = obj.getattr("broad_phase_method").map_err(|_| {
-                pyo3::exceptions::PyTypeError::new_err("broad_phase: expected a BroadPhaseMethod or an object such as diffipc.HashGrid()")
+                pyo3::exceptions::PyTypeError::new_err(
+                    "broad_phase: expected a BroadPhaseMethod or an object such as diffipc.HashGrid()",
+                )
             })?;
             Ok(method.extract::<BroadPhaseMethod>()?.into())
         }
@@ -122,7 +127,12 @@ macro_rules! candidate_class {
     };
 }
 
-candidate_class!(VertexVertexCandidate, VertexVertexCandidate, [vertex0_id, vertex1_id], "A candidate pair of vertices.");
+candidate_class!(
+    VertexVertexCandidate,
+    VertexVertexCandidate,
+    [vertex0_id, vertex1_id],
+    "A candidate pair of vertices."
+);
 candidate_class!(EdgeVertexCandidate, EdgeVertexCandidate, [edge_id, vertex_id], "A candidate edge-vertex pair.");
 candidate_class!(EdgeEdgeCandidate, EdgeEdgeCandidate, [edge0_id, edge1_id], "A candidate pair of edges.");
 candidate_class!(FaceVertexCandidate, FaceVertexCandidate, [face_id, vertex_id], "A candidate face-vertex pair.");
@@ -158,7 +168,8 @@ impl Candidates {
         let (v0, _) = positions("vertices_t0", vertices_t0, &[dim])?;
         let v1 = vertices_t1.map(|v| positions("vertices_t1", v, &[dim]).map(|p| p.0)).transpose()?;
         let method = method_of(broad_phase_method, broad_phase)?;
-        let inner = py.detach(|| core::Candidates::build(&mesh.inner, &v0, v1.as_deref(), inflation_radius, method)).py()?;
+        let inner =
+            py.detach(|| core::Candidates::build(&mesh.inner, &v0, v1.as_deref(), inflation_radius, method)).py()?;
         self.inner = inner;
         Ok(())
     }
@@ -209,7 +220,11 @@ impl Candidates {
             "ev" => self.inner.ev.iter().map(|c| [c.edge_id, c.vertex_id]).collect(),
             "ee" => self.inner.ee.iter().map(|c| [c.edge0_id, c.edge1_id]).collect(),
             "fv" => self.inner.fv.iter().map(|c| [c.face_id, c.vertex_id]).collect(),
-            _ => return Err(pyo3::exceptions::PyValueError::new_err(format!("kind: expected 'vv', 'ev', 'ee' or 'fv', got {kind:?}"))),
+            _ => {
+                return Err(pyo3::exceptions::PyValueError::new_err(format!(
+                    "kind: expected 'vv', 'ev', 'ee' or 'fv', got {kind:?}"
+                )));
+            }
         };
         indices_to_numpy(py, &pairs)
     }

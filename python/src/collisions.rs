@@ -60,7 +60,10 @@ impl Collisions {
     #[new]
     #[pyo3(signature = (use_area_weighting = false, use_improved_max_approximator = false))]
     fn new(use_area_weighting: bool, use_improved_max_approximator: bool) -> Self {
-        Self { inner: core::Collisions::default(), options: CollisionSetOptions { use_area_weighting, use_improved_max_approximator } }
+        Self {
+            inner: core::Collisions::default(),
+            options: CollisionSetOptions { use_area_weighting, use_improved_max_approximator },
+        }
     }
 
     /// Builds the set: `build(mesh, vertices, dhat, dmin=0, broad_phase_method=None)`, or
@@ -75,7 +78,8 @@ impl Collisions {
         broad_phase_method: Option<BroadPhaseMethod>,
         broad_phase: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<()> {
-        let first = args.get_item(0).map_err(|_| PyTypeError::new_err("build: expected (mesh, vertices, dhat, dmin=0)"))?;
+        let first =
+            args.get_item(0).map_err(|_| PyTypeError::new_err("build: expected (mesh, vertices, dhat, dmin=0)"))?;
         let from_candidates = first.cast::<Candidates>().is_ok();
         let offset = usize::from(from_candidates);
         let arity = args.len() - offset;
@@ -85,12 +89,17 @@ impl Collisions {
             ));
         }
         let mesh_obj = args.get_item(offset)?;
-        let mesh = mesh_obj.cast::<CollisionMesh>().map_err(|_| PyTypeError::new_err("mesh: expected a diffipc.CollisionMesh"))?;
+        let mesh = mesh_obj
+            .cast::<CollisionMesh>()
+            .map_err(|_| PyTypeError::new_err("mesh: expected a diffipc.CollisionMesh"))?;
         let mesh = &mesh.get().inner;
         let (vertices, _) = positions("vertices", &args.get_item(offset + 1)?, &[mesh.dim()])?;
-        let dhat: f64 = args.get_item(offset + 2)?.extract().map_err(|_| PyTypeError::new_err("dhat: expected a number"))?;
+        let dhat: f64 =
+            args.get_item(offset + 2)?.extract().map_err(|_| PyTypeError::new_err("dhat: expected a number"))?;
         let dmin = match (arity, dmin) {
-            (4, _) => args.get_item(offset + 3)?.extract().map_err(|_| PyTypeError::new_err("dmin: expected a number"))?,
+            (4, _) => {
+                args.get_item(offset + 3)?.extract().map_err(|_| PyTypeError::new_err("dmin: expected a number"))?
+            }
             (_, Some(d)) => d,
             _ => 0.0,
         };
@@ -129,7 +138,12 @@ impl Collisions {
     }
 
     /// The smallest squared distance over the collisions at `vertices` (dhat^2 when empty).
-    fn compute_minimum_distance(&self, py: Python<'_>, mesh: &CollisionMesh, vertices: &Bound<'_, PyAny>) -> PyResult<f64> {
+    fn compute_minimum_distance(
+        &self,
+        py: Python<'_>,
+        mesh: &CollisionMesh,
+        vertices: &Bound<'_, PyAny>,
+    ) -> PyResult<f64> {
         let (v, _) = positions("vertices", vertices, &[mesh.inner.dim()])?;
         py.detach(|| self.inner.compute_minimum_distance(&mesh.inner, &v)).py()
     }
@@ -166,7 +180,12 @@ impl Collisions {
         self.inner
             .vv()
             .iter()
-            .map(|c| VertexVertexCollision { vertex0_id: c.vertex_ids[0], vertex1_id: c.vertex_ids[1], vertex_ids: c.vertex_ids.to_vec(), weight: c.weight })
+            .map(|c| VertexVertexCollision {
+                vertex0_id: c.vertex_ids[0],
+                vertex1_id: c.vertex_ids[1],
+                vertex_ids: c.vertex_ids.to_vec(),
+                weight: c.weight,
+            })
             .collect()
     }
 
@@ -176,7 +195,12 @@ impl Collisions {
         self.inner
             .ev()
             .iter()
-            .map(|c| EdgeVertexCollision { edge_id: c.edge_id, vertex_id: c.vertex_id, vertex_ids: c.vertex_ids.to_vec(), weight: c.weight })
+            .map(|c| EdgeVertexCollision {
+                edge_id: c.edge_id,
+                vertex_id: c.vertex_id,
+                vertex_ids: c.vertex_ids.to_vec(),
+                weight: c.weight,
+            })
             .collect()
     }
 
@@ -203,7 +227,12 @@ impl Collisions {
         self.inner
             .fv()
             .iter()
-            .map(|c| FaceVertexCollision { face_id: c.face_id, vertex_id: c.vertex_id, vertex_ids: c.vertex_ids.to_vec(), weight: c.weight })
+            .map(|c| FaceVertexCollision {
+                face_id: c.face_id,
+                vertex_id: c.vertex_id,
+                vertex_ids: c.vertex_ids.to_vec(),
+                weight: c.weight,
+            })
             .collect()
     }
 
@@ -213,7 +242,12 @@ impl Collisions {
         self.inner
             .pv()
             .iter()
-            .map(|c| PlaneVertexCollision { plane_id: c.plane_id, vertex_id: c.vertex_ids[0], vertex_ids: c.vertex_ids.to_vec(), weight: c.weight })
+            .map(|c| PlaneVertexCollision {
+                plane_id: c.plane_id,
+                vertex_id: c.vertex_ids[0],
+                vertex_ids: c.vertex_ids.to_vec(),
+                weight: c.weight,
+            })
             .collect()
     }
 
@@ -226,7 +260,11 @@ impl Collisions {
             "ee" => self.inner.ee().iter().map(|c| [c.edge0_id, c.edge1_id]).collect(),
             "fv" => self.inner.fv().iter().map(|c| [c.face_id, c.vertex_id]).collect(),
             "pv" => self.inner.pv().iter().map(|c| [c.plane_id, c.vertex_ids[0]]).collect(),
-            _ => return Err(PyValueError::new_err(format!("kind: expected 'vv', 'ev', 'ee', 'fv' or 'pv', got {kind:?}"))),
+            _ => {
+                return Err(PyValueError::new_err(format!(
+                    "kind: expected 'vv', 'ev', 'ee', 'fv' or 'pv', got {kind:?}"
+                )));
+            }
         };
         indices_to_numpy(py, &pairs)
     }

@@ -101,7 +101,11 @@ distance_kernel!(3d point_plane_distance_from_normal, point_plane_distance_from_
 
 /// The closest feature of the edge `(e0, e1)` to the point `p` (2D or 3D).
 #[pyfunction]
-pub fn point_edge_distance_type(p: &Bound<'_, PyAny>, e0: &Bound<'_, PyAny>, e1: &Bound<'_, PyAny>) -> PyResult<PointEdgeDistanceType> {
+pub fn point_edge_distance_type(
+    p: &Bound<'_, PyAny>,
+    e0: &Bound<'_, PyAny>,
+    e1: &Bound<'_, PyAny>,
+) -> PyResult<PointEdgeDistanceType> {
     Ok(match Points::read(["p", "e0", "e1"], [p, e0, e1])? {
         Points::D2([p, e0, e1]) => core::point_edge_distance_type(&p, &e0, &e1),
         Points::D3([p, e0, e1]) => core::point_edge_distance_type(&p, &e0, &e1),

@@ -24,8 +24,9 @@ fn coefficient(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Coefficient> {
     if let Ok(mu) = obj.extract::<f64>() {
         return Ok(Coefficient::Uniform(mu));
     }
-    let array: PyArrayLike1<'_, f64, AllowTypeChange> =
-        obj.extract().map_err(|_| PyTypeError::new_err(format!("{name}: expected a number or one number per vertex")))?;
+    let array: PyArrayLike1<'_, f64, AllowTypeChange> = obj
+        .extract()
+        .map_err(|_| PyTypeError::new_err(format!("{name}: expected a number or one number per vertex")))?;
     Ok(Coefficient::PerVertex(array.as_array().iter().copied().collect()))
 }
 
@@ -63,7 +64,8 @@ impl FrictionCollisions {
         let (barrier, rest) = if let Ok(potential) = first.cast::<BarrierPotential>() {
             (potential.get().inner, 1)
         } else {
-            let dhat: f64 = first.extract().map_err(|_| PyTypeError::new_err(format!("dhat: expected a number; {usage}")))?;
+            let dhat: f64 =
+                first.extract().map_err(|_| PyTypeError::new_err(format!("dhat: expected a number; {usage}")))?;
             let stiffness: f64 = args
                 .get_item(1)
                 .map_err(|_| PyTypeError::new_err(usage))?
@@ -81,11 +83,27 @@ impl FrictionCollisions {
         let inner = match (&mu_s, &mu_k) {
             (Coefficient::Uniform(s), Coefficient::Uniform(k)) => {
                 let coefficients = FrictionCoefficients::Uniform { mu_s: *s, mu_k: *k };
-                py.detach(|| core::FrictionCollisions::build_with_coefficients(&mesh.inner, &v, &collisions.inner, &barrier, coefficients))
+                py.detach(|| {
+                    core::FrictionCollisions::build_with_coefficients(
+                        &mesh.inner,
+                        &v,
+                        &collisions.inner,
+                        &barrier,
+                        coefficients,
+                    )
+                })
             }
             (Coefficient::PerVertex(s), Coefficient::PerVertex(k)) => {
                 let coefficients = FrictionCoefficients::PerVertex { mu_s: s, mu_k: k };
-                py.detach(|| core::FrictionCollisions::build_with_coefficients(&mesh.inner, &v, &collisions.inner, &barrier, coefficients))
+                py.detach(|| {
+                    core::FrictionCollisions::build_with_coefficients(
+                        &mesh.inner,
+                        &v,
+                        &collisions.inner,
+                        &barrier,
+                        coefficients,
+                    )
+                })
             }
             _ => return Err(PyValueError::new_err("mu, mu_k: both numbers or both per-vertex arrays")),
         }
@@ -144,7 +162,13 @@ impl FrictionPotential {
     }
 
     /// D at `velocities` (|V| x dim).
-    fn __call__(&self, py: Python<'_>, collisions: &FrictionCollisions, mesh: &CollisionMesh, velocities: &Bound<'_, PyAny>) -> PyResult<f64> {
+    fn __call__(
+        &self,
+        py: Python<'_>,
+        collisions: &FrictionCollisions,
+        mesh: &CollisionMesh,
+        velocities: &Bound<'_, PyAny>,
+    ) -> PyResult<f64> {
         let (v, _) = positions("velocities", velocities, &[mesh.inner.dim()])?;
         py.detach(|| self.inner.value(&collisions.inner, &mesh.inner, &v)).py()
     }
@@ -174,7 +198,8 @@ impl FrictionPotential {
         project_hessian_to_psd: PSDProjectionMethod,
     ) -> PyResult<Bound<'py, PyAny>> {
         let (v, _) = positions("velocities", velocities, &[mesh.inner.dim()])?;
-        let h = py.detach(|| self.inner.hessian(&collisions.inner, &mesh.inner, &v, project_hessian_to_psd.into())).py()?;
+        let h =
+            py.detach(|| self.inner.hessian(&collisions.inner, &mesh.inner, &v, project_hessian_to_psd.into())).py()?;
         to_scipy_csc(py, &h)
     }
 

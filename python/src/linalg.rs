@@ -44,9 +44,8 @@ impl PSDProjectionMethod {
 
 /// Reads a finite square matrix (any float dtype and memory order).
 fn square_matrix(name: &str, a: &Bound<'_, PyAny>) -> PyResult<DMatrix<f64>> {
-    let array: PyArrayLike2<'_, f64, AllowTypeChange> = a
-        .extract()
-        .map_err(|_| PyValueError::new_err(format!("{name}: expected a 2-D array of numbers")))?;
+    let array: PyArrayLike2<'_, f64, AllowTypeChange> =
+        a.extract().map_err(|_| PyValueError::new_err(format!("{name}: expected a 2-D array of numbers")))?;
     let [rows, cols] = [array.shape()[0], array.shape()[1]];
     if rows != cols {
         return Err(PyValueError::new_err(format!("{name}: expected a square matrix, got shape ({rows}, {cols})")));
@@ -67,7 +66,11 @@ fn to_numpy<'py>(py: Python<'py>, m: &DMatrix<f64>) -> PyResult<Bound<'py, PyArr
 #[pyfunction]
 #[pyo3(signature = (A, method = PSDProjectionMethod::CLAMP))]
 #[allow(non_snake_case)]
-pub fn project_to_psd<'py>(py: Python<'py>, A: &Bound<'py, PyAny>, method: PSDProjectionMethod) -> PyResult<Bound<'py, PyArray2<f64>>> {
+pub fn project_to_psd<'py>(
+    py: Python<'py>,
+    A: &Bound<'py, PyAny>,
+    method: PSDProjectionMethod,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let a = square_matrix("A", A)?;
     let projected = py.detach(|| core::project_to_psd(&a, method.into()));
     to_numpy(py, &projected)

@@ -52,7 +52,11 @@ impl CollisionMesh {
 
     /// The collision mesh of the boundary of a tetrahedral mesh (faces oriented outward).
     #[staticmethod]
-    fn from_tetrahedra(py: Python<'_>, rest_positions: &Bound<'_, PyAny>, tetrahedra: &Bound<'_, PyAny>) -> PyResult<Self> {
+    fn from_tetrahedra(
+        py: Python<'_>,
+        rest_positions: &Bound<'_, PyAny>,
+        tetrahedra: &Bound<'_, PyAny>,
+    ) -> PyResult<Self> {
         let (rest, _) = positions("rest_positions", rest_positions, &[3])?;
         let tets = indices::<4>("tetrahedra", tetrahedra)?;
         let inner = py.detach(|| core::CollisionMesh::from_tetrahedra(&rest, &tets)).py()?;
@@ -147,14 +151,22 @@ impl CollisionMesh {
     }
 
     /// The collision mesh's vertex positions from full-mesh positions.
-    fn vertices<'py>(&self, py: Python<'py>, full_positions: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    fn vertices<'py>(
+        &self,
+        py: Python<'py>,
+        full_positions: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let (full, _) = positions("full_positions", full_positions, &[self.inner.dim()])?;
         let v = self.inner.vertices(&full).py()?;
         positions_to_numpy(py, &v, self.inner.dim())
     }
 
     /// The collision mesh's displacements from full-mesh displacements.
-    fn map_displacements<'py>(&self, py: Python<'py>, full_displacements: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    fn map_displacements<'py>(
+        &self,
+        py: Python<'py>,
+        full_displacements: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let (full, _) = positions("full_displacements", full_displacements, &[self.inner.dim()])?;
         let v = self.inner.map_displacements(&full).py()?;
         positions_to_numpy(py, &v, self.inner.dim())
@@ -209,7 +221,10 @@ pub fn world_bbox_diagonal_length(vertices: &Bound<'_, PyAny>) -> PyResult<f64> 
 /// Reads a triangle mesh from a PLY (ASCII or binary, either byte order) or OBJ file:
 /// returns (vertices |V| x 3, faces |F| x 3).
 #[pyfunction]
-pub fn read_mesh<'py>(py: Python<'py>, path: std::path::PathBuf) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<i64>>)> {
+pub fn read_mesh<'py>(
+    py: Python<'py>,
+    path: std::path::PathBuf,
+) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<i64>>)> {
     let mesh = py.detach(|| core::io::read_mesh(&path)).py()?;
     Ok((positions_to_numpy(py, &mesh.vertices, 3)?, indices_to_numpy(py, &mesh.faces)?))
 }
@@ -218,7 +233,11 @@ pub fn read_mesh<'py>(py: Python<'py>, path: std::path::PathBuf) -> PyResult<(Bo
 /// give 10,242 vertices, 6 give 40,962.
 #[pyfunction]
 #[pyo3(signature = (subdivisions, radius = 1.0))]
-pub fn icosphere<'py>(py: Python<'py>, subdivisions: u32, radius: f64) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<i64>>)> {
+pub fn icosphere<'py>(
+    py: Python<'py>,
+    subdivisions: u32,
+    radius: f64,
+) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<i64>>)> {
     if subdivisions > 9 {
         return Err(pyo3::exceptions::PyValueError::new_err(format!("subdivisions: at most 9, got {subdivisions}")));
     }

@@ -68,12 +68,15 @@ impl BarrierPotential {
     #[new]
     #[pyo3(signature = (dhat, stiffness = 1.0, barrier = None, derivatives = Derivatives::HANDWRITTEN))]
     fn new(dhat: f64, stiffness: f64, barrier: Option<&Bound<'_, PyAny>>, derivatives: Derivatives) -> PyResult<Self> {
-        let mut inner = core::BarrierPotential::new(dhat).py()?.with_stiffness(stiffness).with_derivatives(derivatives.into());
+        let mut inner =
+            core::BarrierPotential::new(dhat).py()?.with_stiffness(stiffness).with_derivatives(derivatives.into());
         if let Some(b) = barrier {
             inner = inner.with_barrier(barrier_kind(b)?);
         }
         if !(stiffness >= 0.0 && stiffness.is_finite()) {
-            return Err(pyo3::exceptions::PyValueError::new_err(format!("stiffness: must be finite and >= 0, got {stiffness}")));
+            return Err(pyo3::exceptions::PyValueError::new_err(format!(
+                "stiffness: must be finite and >= 0, got {stiffness}"
+            )));
         }
         Ok(Self { inner })
     }
@@ -97,7 +100,13 @@ impl BarrierPotential {
     }
 
     /// B at `vertices`.
-    fn __call__(&self, py: Python<'_>, collisions: &Collisions, mesh: &CollisionMesh, vertices: &Bound<'_, PyAny>) -> PyResult<f64> {
+    fn __call__(
+        &self,
+        py: Python<'_>,
+        collisions: &Collisions,
+        mesh: &CollisionMesh,
+        vertices: &Bound<'_, PyAny>,
+    ) -> PyResult<f64> {
         let (v, _) = positions("vertices", vertices, &[mesh.inner.dim()])?;
         py.detach(|| self.inner.value(&collisions.inner, &mesh.inner, &v)).py()
     }
@@ -127,12 +136,16 @@ impl BarrierPotential {
         project_hessian_to_psd: PSDProjectionMethod,
     ) -> PyResult<Bound<'py, PyAny>> {
         let (v, _) = positions("vertices", vertices, &[mesh.inner.dim()])?;
-        let h = py.detach(|| self.inner.hessian(&collisions.inner, &mesh.inner, &v, project_hessian_to_psd.into())).py()?;
+        let h =
+            py.detach(|| self.inner.hessian(&collisions.inner, &mesh.inner, &v, project_hessian_to_psd.into())).py()?;
         to_scipy_csc(py, &h)
     }
 
     fn __repr__(&self) -> String {
-        format!("BarrierPotential(dhat={}, stiffness={}, barrier={:?})", self.inner.dhat, self.inner.stiffness, self.inner.barrier)
+        format!(
+            "BarrierPotential(dhat={}, stiffness={}, barrier={:?})",
+            self.inner.dhat, self.inner.stiffness, self.inner.barrier
+        )
     }
 }
 

@@ -9,9 +9,9 @@ use crate::barrier::barrier_kind;
 use crate::convert::IntoPy;
 
 fn vector(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
-    let array: PyArrayLike1<'_, f64, AllowTypeChange> = obj
-        .extract()
-        .map_err(|_| PyValueError::new_err(format!("{name}: expected a 1-D array of numbers (a flattened gradient)")))?;
+    let array: PyArrayLike1<'_, f64, AllowTypeChange> = obj.extract().map_err(|_| {
+        PyValueError::new_err(format!("{name}: expected a 1-D array of numbers (a flattened gradient)"))
+    })?;
     Ok(array.as_array().iter().copied().collect())
 }
 
@@ -40,7 +40,17 @@ pub fn initial_barrier_stiffness(
 ) -> PyResult<(f64, f64)> {
     let kind = barrier_kind(barrier)?;
     let (ge, gb) = (vector("grad_energy", grad_energy)?, vector("grad_barrier", grad_barrier)?);
-    core::initial_barrier_stiffness(bbox_diagonal, &kind, dhat, average_mass, &ge, &gb, min_barrier_stiffness_scale, dmin).py()
+    core::initial_barrier_stiffness(
+        bbox_diagonal,
+        &kind,
+        dhat,
+        average_mass,
+        &ge,
+        &gb,
+        min_barrier_stiffness_scale,
+        dmin,
+    )
+    .py()
 }
 
 /// The barrier stiffness after a step: doubled (at most max_barrier_stiffness) when the

@@ -26,9 +26,7 @@ mod two_stage_barrier;
 
 pub use barrier_energy::BarrierEnergy;
 pub use barrier_kind::BarrierKind;
-pub use clamped_log_barrier::{
-    ClampedLogBarrier, barrier, barrier_first_derivative, barrier_second_derivative,
-};
+pub use clamped_log_barrier::{ClampedLogBarrier, barrier, barrier_first_derivative, barrier_second_derivative};
 pub use clamped_log_sq_barrier::ClampedLogSqBarrier;
 pub use cubic_barrier::CubicBarrier;
 pub use normalized_clamped_log_barrier::NormalizedClampedLogBarrier;

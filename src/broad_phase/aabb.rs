@@ -21,10 +21,7 @@ impl<const DIM: usize> Aabb<DIM> {
 
     /// The degenerate box holding the single point `point`.
     pub fn from_point(point: [f64; DIM]) -> Self {
-        Self {
-            min: point,
-            max: point,
-        }
+        Self { min: point, max: point }
     }
 
     /// The smallest box holding both `self` and `other`.
@@ -94,9 +91,7 @@ pub(crate) fn check_element_indices<const N: usize>(
         if let Some(&index) = element.iter().find(|&&index| index >= num_vertices) {
             return Err(Error::OutOfRange {
                 name: name.to_owned(),
-                reason: format!(
-                    "row {row} refers to vertex {index}, but there are only {num_vertices} vertices"
-                ),
+                reason: format!("row {row} refers to vertex {index}, but there are only {num_vertices} vertices"),
             });
         }
     }
@@ -127,9 +122,8 @@ pub fn vertex_boxes<const DIM: usize>(
 ) -> Result<Vec<Aabb<DIM>>> {
     check_vertices::<DIM>("vertices_t0", vertices_t0)?;
     check_inflation_radius(inflation_radius)?;
-    let point = |vertices: &[f64], vertex: usize| -> [f64; DIM] {
-        std::array::from_fn(|axis| vertices[vertex * DIM + axis])
-    };
+    let point =
+        |vertices: &[f64], vertex: usize| -> [f64; DIM] { std::array::from_fn(|axis| vertices[vertex * DIM + axis]) };
     let num_vertices = vertices_t0.len() / DIM;
     match vertices_t1 {
         None => Ok((0..num_vertices)
@@ -170,28 +164,18 @@ fn element_boxes<const DIM: usize, const N: usize>(
     Ok(elements
         .par_iter()
         .map(|element| {
-            element[1..]
-                .iter()
-                .fold(vertex_boxes[element[0]], |aabb, &vertex| {
-                    aabb.union(&vertex_boxes[vertex])
-                })
+            element[1..].iter().fold(vertex_boxes[element[0]], |aabb, &vertex| aabb.union(&vertex_boxes[vertex]))
         })
         .collect())
 }
 
 /// The box of every edge: the union of its two vertices' boxes from [`vertex_boxes`], so it
 /// inherits their inflation, sweep and outward rounding (a union of boxes is exact).
-pub fn edge_boxes<const DIM: usize>(
-    vertex_boxes: &[Aabb<DIM>],
-    edges: &[[usize; 2]],
-) -> Result<Vec<Aabb<DIM>>> {
+pub fn edge_boxes<const DIM: usize>(vertex_boxes: &[Aabb<DIM>], edges: &[[usize; 2]]) -> Result<Vec<Aabb<DIM>>> {
     element_boxes("edges", vertex_boxes, edges)
 }
 
 /// The box of every face: the union of its three vertices' boxes from [`vertex_boxes`].
-pub fn face_boxes<const DIM: usize>(
-    vertex_boxes: &[Aabb<DIM>],
-    faces: &[[usize; 3]],
-) -> Result<Vec<Aabb<DIM>>> {
+pub fn face_boxes<const DIM: usize>(vertex_boxes: &[Aabb<DIM>], faces: &[[usize; 3]]) -> Result<Vec<Aabb<DIM>>> {
     element_boxes("faces", vertex_boxes, faces)
 }

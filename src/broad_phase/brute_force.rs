@@ -8,11 +8,7 @@ use super::{BoxPairs, BroadPhase};
 pub struct BruteForce;
 
 impl BroadPhase for BruteForce {
-    fn overlapping_pairs<const DIM: usize, F>(
-        &self,
-        pairs: BoxPairs<'_, DIM>,
-        keep: &F,
-    ) -> Vec<[usize; 2]>
+    fn overlapping_pairs<const DIM: usize, F>(&self, pairs: BoxPairs<'_, DIM>, keep: &F) -> Vec<[usize; 2]>
     where
         F: Fn(usize, usize) -> bool + Sync,
     {

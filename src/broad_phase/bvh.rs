@@ -47,11 +47,7 @@ fn sorted_codes<const DIM: usize>(boxes: &[Aabb<DIM>]) -> Vec<(u64, usize)> {
         .map(|(id, center)| {
             let cell: [u64; DIM] = std::array::from_fn(|axis| {
                 let extent = bounds.max[axis] - bounds.min[axis];
-                let t = if extent > 0.0 {
-                    (center[axis] - bounds.min[axis]) / extent
-                } else {
-                    0.0
-                };
+                let t = if extent > 0.0 { (center[axis] - bounds.min[axis]) / extent } else { 0.0 };
                 (t.clamp(0.0, 1.0) * scale) as u64
             });
             (morton_code(cell), id)
@@ -64,18 +60,10 @@ fn sorted_codes<const DIM: usize>(boxes: &[Aabb<DIM>]) -> Vec<(u64, usize)> {
 /// Builds the subtree of `codes` into `nodes` (exactly `2 codes.len() - 1` slots) and returns
 /// its box. The split is where the highest differing Morton bit flips, or the middle when all
 /// codes are equal.
-fn build<const DIM: usize>(
-    nodes: &mut [Node<DIM>],
-    codes: &[(u64, usize)],
-    boxes: &[Aabb<DIM>],
-) -> Aabb<DIM> {
+fn build<const DIM: usize>(nodes: &mut [Node<DIM>], codes: &[(u64, usize)], boxes: &[Aabb<DIM>]) -> Aabb<DIM> {
     if codes.len() == 1 {
         let aabb = boxes[codes[0].1];
-        nodes[0] = Node {
-            aabb,
-            right_or_box: codes[0].1,
-            is_leaf: true,
-        };
+        nodes[0] = Node { aabb, right_or_box: codes[0].1, is_leaf: true };
         return aabb;
     }
     let (first, last) = (codes[0].0, codes[codes.len() - 1].0);
@@ -89,44 +77,26 @@ fn build<const DIM: usize>(
     let (left_nodes, right_nodes) = children.split_at_mut(2 * split - 1);
     let (left_codes, right_codes) = codes.split_at(split);
     let (left, right) = if codes.len() > 4096 {
-        rayon::join(
-            || build(left_nodes, left_codes, boxes),
-            || build(right_nodes, right_codes, boxes),
-        )
+        rayon::join(|| build(left_nodes, left_codes, boxes), || build(right_nodes, right_codes, boxes))
     } else {
-        (
-            build(left_nodes, left_codes, boxes),
-            build(right_nodes, right_codes, boxes),
-        )
+        (build(left_nodes, left_codes, boxes), build(right_nodes, right_codes, boxes))
     };
     let aabb = left.union(&right);
-    head[0] = Node {
-        aabb,
-        right_or_box: 2 * split,
-        is_leaf: false,
-    };
+    head[0] = Node { aabb, right_or_box: 2 * split, is_leaf: false };
     aabb
 }
 
 /// The tree over `boxes` (not empty), in depth-first order.
 fn build_tree<const DIM: usize>(boxes: &[Aabb<DIM>]) -> Vec<Node<DIM>> {
     let codes = sorted_codes(boxes);
-    let placeholder = Node {
-        aabb: boxes[0],
-        right_or_box: 0,
-        is_leaf: true,
-    };
+    let placeholder = Node { aabb: boxes[0], right_or_box: 0, is_leaf: true };
     let mut nodes = vec![placeholder; 2 * boxes.len() - 1];
     build(&mut nodes, &codes, boxes);
     nodes
 }
 
 impl BroadPhase for Bvh {
-    fn overlapping_pairs<const DIM: usize, F>(
-        &self,
-        pairs: BoxPairs<'_, DIM>,
-        keep: &F,
-    ) -> Vec<[usize; 2]>
+    fn overlapping_pairs<const DIM: usize, F>(&self, pairs: BoxPairs<'_, DIM>, keep: &F) -> Vec<[usize; 2]>
     where
         F: Fn(usize, usize) -> bool + Sync,
     {

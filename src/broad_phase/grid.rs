@@ -26,23 +26,14 @@ impl<const DIM: usize> Grid<DIM> {
     pub fn fit(boxes: JoinedBoxes<'_, DIM>, key_bits: u32) -> Self {
         let num_boxes = boxes.len();
         let all = || boxes.first.par_iter().chain(boxes.second.par_iter());
-        let domain = all()
-            .copied()
-            .reduce_with(|a, b| a.union(&b))
-            .unwrap_or(Aabb::from_point([0.0; DIM]));
+        let domain = all().copied().reduce_with(|a, b| a.union(&b)).unwrap_or(Aabb::from_point([0.0; DIM]));
         let extent = domain.extent();
         let largest_side = extent.iter().copied().fold(0.0_f64, f64::max);
-        let mean_side = all()
-            .map(|aabb| aabb.extent().iter().copied().fold(0.0_f64, f64::max))
-            .sum::<f64>()
+        let mean_side = all().map(|aabb| aabb.extent().iter().copied().fold(0.0_f64, f64::max)).sum::<f64>()
             / num_boxes.max(1) as f64;
         let mut cell_size = CELL_SIZE_FACTOR * mean_side;
         if !(cell_size > 0.0 && cell_size.is_finite()) {
-            cell_size = if largest_side > 0.0 && largest_side.is_finite() {
-                largest_side
-            } else {
-                1.0
-            };
+            cell_size = if largest_side > 0.0 && largest_side.is_finite() { largest_side } else { 1.0 };
         }
         let budget = 32 * num_boxes as u64 + 1024;
         loop {
@@ -53,9 +44,7 @@ impl<const DIM: usize> Grid<DIM> {
                 .try_fold(1_u64, |total, &d| total.checked_mul(d))
                 .is_some_and(|total| key_bits >= 64 || total <= 1 << key_bits);
             if fits {
-                let cells: u64 = all()
-                    .map(|aabb| grid.cell_count(aabb))
-                    .reduce(|| 0, u64::saturating_add);
+                let cells: u64 = all().map(|aabb| grid.cell_count(aabb)).reduce(|| 0, u64::saturating_add);
                 if cells <= budget || grid.dims.iter().all(|&d| d == 1) {
                     return grid;
                 }
@@ -68,17 +57,9 @@ impl<const DIM: usize> Grid<DIM> {
         let inverse_cell_size = 1.0 / cell_size;
         let dims = std::array::from_fn(|axis| {
             let cells = extent[axis] * inverse_cell_size;
-            if cells >= 0.0 {
-                (cells as u64).saturating_add(1)
-            } else {
-                1
-            }
+            if cells >= 0.0 { (cells as u64).saturating_add(1) } else { 1 }
         });
-        Self {
-            origin,
-            inverse_cell_size,
-            dims,
-        }
+        Self { origin, inverse_cell_size, dims }
     }
 
     /// The cell coordinate of `x` on `axis`, clamped into the grid; monotone in `x`.
@@ -86,11 +67,7 @@ impl<const DIM: usize> Grid<DIM> {
     fn cell(&self, x: f64, axis: usize) -> u64 {
         // Truncation is the floor for the positive values; `floor` itself is a libm call.
         let cell = (x - self.origin[axis]) * self.inverse_cell_size;
-        if cell > 0.0 {
-            (cell as u64).min(self.dims[axis] - 1)
-        } else {
-            0
-        }
+        if cell > 0.0 { (cell as u64).min(self.dims[axis] - 1) } else { 0 }
     }
 
     /// The lowest and highest cell coordinates the box touches.
@@ -106,18 +83,14 @@ impl<const DIM: usize> Grid<DIM> {
     #[inline]
     pub fn cell_count(&self, aabb: &Aabb<DIM>) -> u64 {
         let (low, high) = self.cell_range(aabb);
-        (0..DIM).fold(1_u64, |count, axis| {
-            count.saturating_mul(high[axis].saturating_sub(low[axis]) + 1)
-        })
+        (0..DIM).fold(1_u64, |count, axis| count.saturating_mul(high[axis].saturating_sub(low[axis]) + 1))
     }
 
     /// The linear number of a cell.
     #[inline]
     pub fn key(&self, cell: [u64; DIM]) -> u64 {
         // Wrapping only matters for non-finite boxes, which callers must not pass.
-        (0..DIM).rev().fold(0_u64, |key, axis| {
-            key.wrapping_mul(self.dims[axis]).wrapping_add(cell[axis])
-        })
+        (0..DIM).rev().fold(0_u64, |key, axis| key.wrapping_mul(self.dims[axis]).wrapping_add(cell[axis]))
     }
 
     /// Calls `visit(key, starts)` for every cell the box touches; bit `k` of `starts` says

@@ -12,11 +12,7 @@ use super::{Aabb, BoxPairs, BroadPhase};
 pub struct HashGrid;
 
 impl BroadPhase for HashGrid {
-    fn overlapping_pairs<const DIM: usize, F>(
-        &self,
-        pairs: BoxPairs<'_, DIM>,
-        keep: &F,
-    ) -> Vec<[usize; 2]>
+    fn overlapping_pairs<const DIM: usize, F>(&self, pairs: BoxPairs<'_, DIM>, keep: &F) -> Vec<[usize; 2]>
     where
         F: Fn(usize, usize) -> bool + Sync,
     {
@@ -47,10 +43,8 @@ impl BroadPhase for HashGrid {
             .collect();
         run_starts.push(entries.len());
         // The boxes in entry order, so each cell's pair tests read contiguous memory.
-        let ids: Vec<usize> = entries
-            .par_iter()
-            .map(|&entry| ((entry >> DIM) & ((1 << id_bits) - 1)) as usize)
-            .collect();
+        let ids: Vec<usize> =
+            entries.par_iter().map(|&entry| ((entry >> DIM) & ((1 << id_bits) - 1)) as usize).collect();
         let cell_boxes: Vec<Aabb<DIM>> = ids.par_iter().map(|&id| *boxes.get(id)).collect();
         let within = matches!(pairs, BoxPairs::Within(_));
         collect_pairs(run_starts.len() - 1, 1, |run, out| {
@@ -72,11 +66,7 @@ impl BroadPhase for HashGrid {
                 }
             };
             // Ids ascend within a cell, so the first set's entries come first.
-            let split = if within {
-                cell_ids.len()
-            } else {
-                cell_ids.partition_point(|&id| id < num_first)
-            };
+            let split = if within { cell_ids.len() } else { cell_ids.partition_point(|&id| id < num_first) };
             for p in 0..split {
                 let second = if within { p + 1 } else { split };
                 for q in second..cell_ids.len() {

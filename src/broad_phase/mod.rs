@@ -52,11 +52,7 @@ impl<const DIM: usize> BoxPairs<'_, DIM> {
 pub trait BroadPhase {
     /// Every pair of overlapping boxes in `pairs` for which `keep` returns true, in no
     /// particular order, each exactly once.
-    fn overlapping_pairs<const DIM: usize, F>(
-        &self,
-        pairs: BoxPairs<'_, DIM>,
-        keep: &F,
-    ) -> Vec<[usize; 2]>
+    fn overlapping_pairs<const DIM: usize, F>(&self, pairs: BoxPairs<'_, DIM>, keep: &F) -> Vec<[usize; 2]>
     where
         F: Fn(usize, usize) -> bool + Sync;
 }
@@ -92,11 +88,7 @@ impl BroadPhaseMethod {
 }
 
 impl BroadPhase for BroadPhaseMethod {
-    fn overlapping_pairs<const DIM: usize, F>(
-        &self,
-        pairs: BoxPairs<'_, DIM>,
-        keep: &F,
-    ) -> Vec<[usize; 2]>
+    fn overlapping_pairs<const DIM: usize, F>(&self, pairs: BoxPairs<'_, DIM>, keep: &F) -> Vec<[usize; 2]>
     where
         F: Fn(usize, usize) -> bool + Sync,
     {
@@ -109,9 +101,7 @@ impl BroadPhase for BroadPhaseMethod {
             BroadPhaseMethod::SpatialHash => SpatialHash.overlapping_pairs(pairs, keep),
             BroadPhaseMethod::Bvh => Bvh.overlapping_pairs(pairs, keep),
             BroadPhaseMethod::SweepAndPrune => SweepAndPrune.overlapping_pairs(pairs, keep),
-            BroadPhaseMethod::SweepAndTiniestQueue => {
-                SweepAndTiniestQueue.overlapping_pairs(pairs, keep)
-            }
+            BroadPhaseMethod::SweepAndTiniestQueue => SweepAndTiniestQueue.overlapping_pairs(pairs, keep),
         }
     }
 }

@@ -41,31 +41,17 @@ where
 }
 
 /// [`collect_pairs_with`] for tasks that need no scratch state.
-pub(crate) fn collect_pairs<T>(
-    num_tasks: usize,
-    min_tasks_per_job: usize,
-    task: T,
-) -> Vec<[usize; 2]>
+pub(crate) fn collect_pairs<T>(num_tasks: usize, min_tasks_per_job: usize, task: T) -> Vec<[usize; 2]>
 where
     T: Fn(usize, &mut Vec<[usize; 2]>) + Sync,
 {
-    collect_pairs_with(
-        num_tasks,
-        min_tasks_per_job,
-        || (),
-        |t, _, out| task(t, out),
-    )
+    collect_pairs_with(num_tasks, min_tasks_per_job, || (), |t, _, out| task(t, out))
 }
 
 /// The two boxes' overlap test on every axis but `skip_axis` (already known to overlap).
 #[inline]
-pub(crate) fn overlaps_except<const DIM: usize>(
-    a: &Aabb<DIM>,
-    b: &Aabb<DIM>,
-    skip_axis: usize,
-) -> bool {
-    (0..DIM)
-        .all(|axis| axis == skip_axis || (a.min[axis] <= b.max[axis] && b.min[axis] <= a.max[axis]))
+pub(crate) fn overlaps_except<const DIM: usize>(a: &Aabb<DIM>, b: &Aabb<DIM>, skip_axis: usize) -> bool {
+    (0..DIM).all(|axis| axis == skip_axis || (a.min[axis] <= b.max[axis] && b.min[axis] <= a.max[axis]))
 }
 
 /// The two sides of a query as one indexable set: ids below `first.len()` are the first set's,
@@ -79,10 +65,7 @@ pub(crate) struct JoinedBoxes<'a, const DIM: usize> {
 impl<'a, const DIM: usize> JoinedBoxes<'a, DIM> {
     pub fn new(pairs: super::BoxPairs<'a, DIM>) -> Self {
         match pairs {
-            super::BoxPairs::Within(boxes) => Self {
-                first: boxes,
-                second: &[],
-            },
+            super::BoxPairs::Within(boxes) => Self { first: boxes, second: &[] },
             super::BoxPairs::Between(first, second) => Self { first, second },
         }
     }
@@ -94,10 +77,6 @@ impl<'a, const DIM: usize> JoinedBoxes<'a, DIM> {
 
     #[inline]
     pub fn get(&self, id: usize) -> &'a Aabb<DIM> {
-        if id < self.first.len() {
-            &self.first[id]
-        } else {
-            &self.second[id - self.first.len()]
-        }
+        if id < self.first.len() { &self.first[id] } else { &self.second[id - self.first.len()] }
     }
 }

@@ -18,11 +18,7 @@ fn bucket(key: u64, bits: u32) -> usize {
 }
 
 impl BroadPhase for SpatialHash {
-    fn overlapping_pairs<const DIM: usize, F>(
-        &self,
-        pairs: BoxPairs<'_, DIM>,
-        keep: &F,
-    ) -> Vec<[usize; 2]>
+    fn overlapping_pairs<const DIM: usize, F>(&self, pairs: BoxPairs<'_, DIM>, keep: &F) -> Vec<[usize; 2]>
     where
         F: Fn(usize, usize) -> bool + Sync,
     {
@@ -45,10 +41,7 @@ impl BroadPhase for SpatialHash {
             .flatten_iter()
             .collect();
         // About two buckets per entry keeps chains short; a counting sort fills the table.
-        let bits = (2 * cell_entries.len())
-            .next_power_of_two()
-            .trailing_zeros()
-            .clamp(1, 63);
+        let bits = (2 * cell_entries.len()).next_power_of_two().trailing_zeros().clamp(1, 63);
         let mut bucket_starts = vec![0_usize; (1 << bits) + 1];
         for &(key, _) in &cell_entries {
             bucket_starts[bucket(key, bits) + 1] += 1;

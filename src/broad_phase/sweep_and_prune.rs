@@ -22,40 +22,22 @@ pub(crate) fn axis_of_largest_variance<const DIM: usize>(boxes: JoinedBoxes<'_, 
         })
         .reduce(
             || ([0.0; DIM], [0.0; DIM]),
-            |(s, q), (t, r)| {
-                (
-                    std::array::from_fn(|k| s[k] + t[k]),
-                    std::array::from_fn(|k| q[k] + r[k]),
-                )
-            },
+            |(s, q), (t, r)| (std::array::from_fn(|k| s[k] + t[k]), std::array::from_fn(|k| q[k] + r[k])),
         );
     let n = boxes.len().max(1) as f64;
     let variance = |axis: usize| sum_of_squares[axis] / n - (sum[axis] / n).powi(2);
-    (0..DIM).fold(0, |best, axis| {
-        if variance(axis) > variance(best) {
-            axis
-        } else {
-            best
-        }
-    })
+    (0..DIM).fold(0, |best, axis| if variance(axis) > variance(best) { axis } else { best })
 }
 
 /// The boxes and their indices, sorted by their minimum along `axis`.
-pub(crate) fn sorted_along<const DIM: usize>(
-    boxes: &[Aabb<DIM>],
-    axis: usize,
-) -> (Vec<Aabb<DIM>>, Vec<usize>) {
+pub(crate) fn sorted_along<const DIM: usize>(boxes: &[Aabb<DIM>], axis: usize) -> (Vec<Aabb<DIM>>, Vec<usize>) {
     let mut order: Vec<usize> = (0..boxes.len()).collect();
     order.par_sort_unstable_by(|&a, &b| boxes[a].min[axis].total_cmp(&boxes[b].min[axis]));
     (order.par_iter().map(|&id| boxes[id]).collect(), order)
 }
 
 impl BroadPhase for SweepAndPrune {
-    fn overlapping_pairs<const DIM: usize, F>(
-        &self,
-        pairs: BoxPairs<'_, DIM>,
-        keep: &F,
-    ) -> Vec<[usize; 2]>
+    fn overlapping_pairs<const DIM: usize, F>(&self, pairs: BoxPairs<'_, DIM>, keep: &F) -> Vec<[usize; 2]>
     where
         F: Fn(usize, usize) -> bool + Sync,
     {

@@ -56,11 +56,7 @@ where
 }
 
 impl BroadPhase for SweepAndTiniestQueue {
-    fn overlapping_pairs<const DIM: usize, F>(
-        &self,
-        pairs: BoxPairs<'_, DIM>,
-        keep: &F,
-    ) -> Vec<[usize; 2]>
+    fn overlapping_pairs<const DIM: usize, F>(&self, pairs: BoxPairs<'_, DIM>, keep: &F) -> Vec<[usize; 2]>
     where
         F: Fn(usize, usize) -> bool + Sync,
     {
@@ -88,10 +84,7 @@ impl BroadPhase for SweepAndTiniestQueue {
                 let (sorted_second, second_ids) = sorted_along(second, axis);
                 // As in sweep and prune: first.min <= second.min from the first set's ranges,
                 // second.min < first.min from the second set's, so no pair is found twice.
-                let ranges_of = |queries: &[Aabb<DIM>],
-                                 targets: &[Aabb<DIM>],
-                                 strict: bool|
-                 -> Vec<(usize, usize)> {
+                let ranges_of = |queries: &[Aabb<DIM>], targets: &[Aabb<DIM>], strict: bool| -> Vec<(usize, usize)> {
                     queries
                         .par_iter()
                         .map(|a| {
@@ -106,29 +99,17 @@ impl BroadPhase for SweepAndTiniestQueue {
                         .collect()
                 };
                 let first_ranges = ranges_of(&sorted_first, &sorted_second, true);
-                let mut pairs = balanced_sweep(
-                    &sorted_first,
-                    &sorted_second,
-                    &first_ranges,
-                    axis,
-                    |p, q, out| {
-                        if keep(first_ids[p], second_ids[q]) {
-                            out.push([first_ids[p], second_ids[q]]);
-                        }
-                    },
-                );
+                let mut pairs = balanced_sweep(&sorted_first, &sorted_second, &first_ranges, axis, |p, q, out| {
+                    if keep(first_ids[p], second_ids[q]) {
+                        out.push([first_ids[p], second_ids[q]]);
+                    }
+                });
                 let second_ranges = ranges_of(&sorted_second, &sorted_first, false);
-                let from_second = balanced_sweep(
-                    &sorted_second,
-                    &sorted_first,
-                    &second_ranges,
-                    axis,
-                    |q, p, out| {
-                        if keep(first_ids[p], second_ids[q]) {
-                            out.push([first_ids[p], second_ids[q]]);
-                        }
-                    },
-                );
+                let from_second = balanced_sweep(&sorted_second, &sorted_first, &second_ranges, axis, |q, p, out| {
+                    if keep(first_ids[p], second_ids[q]) {
+                        out.push([first_ids[p], second_ids[q]]);
+                    }
+                });
                 pairs.extend_from_slice(&from_second);
                 pairs
             }

@@ -7,8 +7,7 @@ use super::{
     codimensional_edges, codimensional_vertices,
 };
 use crate::broad_phase::{
-    Aabb, BoxPairs, BroadPhase, BroadPhaseMethod, check_element_indices, edge_boxes, face_boxes,
-    vertex_boxes,
+    Aabb, BoxPairs, BroadPhase, BroadPhaseMethod, check_element_indices, edge_boxes, face_boxes, vertex_boxes,
 };
 use crate::error::{Error, Result};
 
@@ -41,9 +40,7 @@ fn sorted_pairs(pairs: Vec<[usize; 2]>, num_first: usize) -> Vec<[usize; 2]> {
         sorted[starts[pair[0]]] = pair;
         starts[pair[0]] += 1;
     }
-    sorted
-        .par_chunk_by_mut(|a, b| a[0] == b[0])
-        .for_each(|run| run.sort_unstable());
+    sorted.par_chunk_by_mut(|a, b| a[0] == b[0]).for_each(|run| run.sort_unstable());
     sorted
 }
 
@@ -74,15 +71,11 @@ where
     let codim_vertices = mesh.codimensional_vertices;
     if codim_vertices.len() > 1 {
         let boxes = gather(mesh.vertex_boxes, codim_vertices);
-        let candidates_vv = method.overlapping_pairs(BoxPairs::Within(&boxes), &|p, q| {
-            can_collide(codim_vertices[p], codim_vertices[q])
-        });
+        let candidates_vv = method
+            .overlapping_pairs(BoxPairs::Within(&boxes), &|p, q| can_collide(codim_vertices[p], codim_vertices[q]));
         candidates.vv = sorted_pairs(candidates_vv, boxes.len())
             .into_par_iter()
-            .map(|[p, q]| VertexVertexCandidate {
-                vertex0_id: codim_vertices[p],
-                vertex1_id: codim_vertices[q],
-            })
+            .map(|[p, q]| VertexVertexCandidate { vertex0_id: codim_vertices[p], vertex1_id: codim_vertices[q] })
             .collect();
     }
 
@@ -91,10 +84,7 @@ where
         vertex_id != a && vertex_id != b && (can_collide(vertex_id, a) || can_collide(vertex_id, b))
     };
     if DIM == 2 {
-        let pairs = method.overlapping_pairs(
-            BoxPairs::Between(mesh.edge_boxes, mesh.vertex_boxes),
-            &edge_vertex_keep,
-        );
+        let pairs = method.overlapping_pairs(BoxPairs::Between(mesh.edge_boxes, mesh.vertex_boxes), &edge_vertex_keep);
         candidates.ev = sorted_pairs(pairs, edges.len())
             .into_par_iter()
             .map(|[edge_id, vertex_id]| EdgeVertexCandidate { edge_id, vertex_id })
@@ -104,16 +94,12 @@ where
         if !codim_edges.is_empty() && !codim_vertices.is_empty() {
             let edge_boxes = gather(mesh.edge_boxes, codim_edges);
             let vertex_boxes = gather(mesh.vertex_boxes, codim_vertices);
-            let pairs = method
-                .overlapping_pairs(BoxPairs::Between(&edge_boxes, &vertex_boxes), &|p, q| {
-                    edge_vertex_keep(codim_edges[p], codim_vertices[q])
-                });
+            let pairs = method.overlapping_pairs(BoxPairs::Between(&edge_boxes, &vertex_boxes), &|p, q| {
+                edge_vertex_keep(codim_edges[p], codim_vertices[q])
+            });
             candidates.ev = sorted_pairs(pairs, codim_edges.len())
                 .into_par_iter()
-                .map(|[p, q]| EdgeVertexCandidate {
-                    edge_id: codim_edges[p],
-                    vertex_id: codim_vertices[q],
-                })
+                .map(|[p, q]| EdgeVertexCandidate { edge_id: codim_edges[p], vertex_id: codim_vertices[q] })
                 .collect();
         }
 
@@ -123,23 +109,18 @@ where
                 && a0 != b1
                 && a1 != b0
                 && a1 != b1
-                && (can_collide(a0, b0)
-                    || can_collide(a0, b1)
-                    || can_collide(a1, b0)
-                    || can_collide(a1, b1))
+                && (can_collide(a0, b0) || can_collide(a0, b1) || can_collide(a1, b0) || can_collide(a1, b1))
         });
         candidates.ee = sorted_pairs(pairs, edges.len())
             .into_par_iter()
             .map(|[edge0_id, edge1_id]| EdgeEdgeCandidate { edge0_id, edge1_id })
             .collect();
 
-        let pairs = method.overlapping_pairs(
-            BoxPairs::Between(mesh.face_boxes, mesh.vertex_boxes),
-            &|face_id, vertex_id| {
+        let pairs =
+            method.overlapping_pairs(BoxPairs::Between(mesh.face_boxes, mesh.vertex_boxes), &|face_id, vertex_id| {
                 let face: [usize; 3] = faces[face_id];
                 !face.contains(&vertex_id) && face.iter().any(|&f| can_collide(vertex_id, f))
-            },
-        );
+            });
         candidates.fv = sorted_pairs(pairs, faces.len())
             .into_par_iter()
             .map(|[face_id, vertex_id]| FaceVertexCandidate { face_id, vertex_id })
@@ -165,10 +146,7 @@ where
     let num_vertices = vertex_boxes.len();
     let edge_boxes = edge_boxes(&vertex_boxes, edges)?;
     let (face_boxes, codim_edges) = if DIM == 3 {
-        (
-            face_boxes(&vertex_boxes, faces)?,
-            codimensional_edges(num_vertices, edges, faces),
-        )
+        (face_boxes(&vertex_boxes, faces)?, codimensional_edges(num_vertices, edges, faces))
     } else {
         // 2D collisions involve edges and vertices only; faces are checked, not boxed.
         check_element_indices("faces", faces, num_vertices)?;
@@ -235,28 +213,9 @@ impl Candidates {
         C: Fn(usize, usize) -> bool + Sync,
     {
         match dim {
-            2 => build::<2, C>(
-                vertices_t0,
-                vertices_t1,
-                edges,
-                faces,
-                inflation_radius,
-                method,
-                can_collide,
-            ),
-            3 => build::<3, C>(
-                vertices_t0,
-                vertices_t1,
-                edges,
-                faces,
-                inflation_radius,
-                method,
-                can_collide,
-            ),
-            _ => Err(Error::OutOfRange {
-                name: "dim".to_owned(),
-                reason: format!("must be 2 or 3, got {dim}"),
-            }),
+            2 => build::<2, C>(vertices_t0, vertices_t1, edges, faces, inflation_radius, method, can_collide),
+            3 => build::<3, C>(vertices_t0, vertices_t1, edges, faces, inflation_radius, method, can_collide),
+            _ => Err(Error::OutOfRange { name: "dim".to_owned(), reason: format!("must be 2 or 3, got {dim}") }),
         }
     }
 }
@@ -276,6 +235,14 @@ impl Candidates {
         if let Some(v1) = vertices_t1 {
             mesh.check_vertices("vertices_t1", v1)?;
         }
-        Self::build_from_arrays(vertices_t0, vertices_t1, mesh.dim(), mesh.edges(), mesh.faces(), inflation_radius, method)
+        Self::build_from_arrays(
+            vertices_t0,
+            vertices_t1,
+            mesh.dim(),
+            mesh.edges(),
+            mesh.faces(),
+            inflation_radius,
+            method,
+        )
     }
 }

@@ -3,11 +3,7 @@
 use rayon::prelude::*;
 
 /// The vertices (ascending) that are on no edge and no face.
-pub(crate) fn codimensional_vertices(
-    num_vertices: usize,
-    edges: &[[usize; 2]],
-    faces: &[[usize; 3]],
-) -> Vec<usize> {
+pub(crate) fn codimensional_vertices(num_vertices: usize, edges: &[[usize; 2]], faces: &[[usize; 3]]) -> Vec<usize> {
     let mut used = vec![false; num_vertices];
     for &vertex in edges.iter().flatten().chain(faces.iter().flatten()) {
         used[vertex] = true;
@@ -19,11 +15,7 @@ pub(crate) fn codimensional_vertices(
 ///
 /// Faces are listed per vertex (a counting sort, linear time), then each edge scans the few
 /// faces around its first vertex for its second.
-pub(crate) fn codimensional_edges(
-    num_vertices: usize,
-    edges: &[[usize; 2]],
-    faces: &[[usize; 3]],
-) -> Vec<usize> {
+pub(crate) fn codimensional_edges(num_vertices: usize, edges: &[[usize; 2]], faces: &[[usize; 3]]) -> Vec<usize> {
     if faces.is_empty() {
         return (0..edges.len()).collect();
     }
@@ -46,9 +38,7 @@ pub(crate) fn codimensional_edges(
         .into_par_iter()
         .filter(|&edge_id| {
             let [a, b] = edges[edge_id];
-            !faces_of_vertex[starts[a]..starts[a + 1]]
-                .iter()
-                .any(|&face_id| a != b && faces[face_id].contains(&b))
+            !faces_of_vertex[starts[a]..starts[a + 1]].iter().any(|&face_id| a != b && faces[face_id].contains(&b))
         })
         .collect()
 }

@@ -4,9 +4,7 @@ mod build;
 mod candidate;
 mod codimensional;
 
-pub use candidate::{
-    EdgeEdgeCandidate, EdgeVertexCandidate, FaceVertexCandidate, VertexVertexCandidate,
-};
+pub use candidate::{EdgeEdgeCandidate, EdgeVertexCandidate, FaceVertexCandidate, VertexVertexCandidate};
 
 pub(crate) use codimensional::{codimensional_edges, codimensional_vertices};
 

@@ -32,7 +32,6 @@ pub fn point_point_ccd<const DIM: usize>(
     p1_t1: &SVector<f64, DIM>,
     options: &CcdOptions,
 ) -> Result<Option<f64>> {
-    let (x_t0, x_t1) =
-        prepare(options, &["p0_t0", "p1_t0", "p0_t1", "p1_t1"], &[p0_t0, p1_t0, p0_t1, p1_t1])?;
+    let (x_t0, x_t1) = prepare(options, &["p0_t0", "p1_t0", "p0_t1", "p1_t1"], &[p0_t0, p1_t0, p0_t1, p1_t1])?;
     Ok(time_of_impact::<PointPoint, DIM>(&x_t0, &x_t1, &options.settings()))
 }

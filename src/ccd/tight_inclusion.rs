@@ -94,10 +94,7 @@ pub(crate) fn time_of_impact<F: CollisionFunction<DIM>, const DIM: usize>(
 
     let unit = |d: usize| if d <= F::PARAMETERS { 1.0 } else { 0.0 };
     let mut queue = BinaryHeap::new();
-    queue.push(Queued {
-        depth: 0,
-        domain: Domain { lower: [0.0; 3], upper: [settings.tmax, unit(1), unit(2)] },
-    });
+    queue.push(Queued { depth: 0, domain: Domain { lower: [0.0; 3], upper: [settings.tmax, unit(1), unit(2)] } });
     let mut iterations = 0;
     let mut refinement_left: Option<usize> = None;
     while let Some(Queued { depth, domain }) = queue.pop() {
@@ -114,8 +111,7 @@ pub(crate) fn time_of_impact<F: CollisionFunction<DIM>, const DIM: usize>(
         }
         let margin = &margin;
         let min_distance = settings.min_distance;
-        let Some(inclusion) = include::<F, DIM>(x_t0, &displacement, &domain, margin, min_distance)
-        else {
+        let Some(inclusion) = include::<F, DIM>(x_t0, &displacement, &domain, margin, min_distance) else {
             continue;
         };
         if inclusion.inside {
@@ -146,9 +142,7 @@ struct Queued {
 
 impl Ord for Queued {
     fn cmp(&self, other: &Self) -> Ordering {
-        other.domain.lower[0]
-            .total_cmp(&self.domain.lower[0])
-            .then(self.depth.cmp(&other.depth))
+        other.domain.lower[0].total_cmp(&self.domain.lower[0]).then(self.depth.cmp(&other.depth))
     }
 }
 
@@ -173,10 +167,7 @@ impl Eq for Queued {}
 /// its error is at most $\gamma_n$ times the sum of the monomials' magnitudes,
 /// $\gamma_n = n u / (1 - n u)$, $u = 2^{-53}$ (Higham, Accuracy and Stability, ch. 3); the
 /// bound is doubled, and a tiny absolute term covers gradual underflow.
-fn margins<F: CollisionFunction<DIM>, const DIM: usize>(
-    largest: &[f64; DIM],
-    min_distance: f64,
-) -> [f64; DIM] {
+fn margins<F: CollisionFunction<DIM>, const DIM: usize>(largest: &[f64; DIM], min_distance: f64) -> [f64; DIM] {
     let unit_roundoff = f64::EPSILON / 2.0;
     let n = f64::from(F::DEPTH);
     let gamma = n * unit_roundoff / (1.0 - n * unit_roundoff);
@@ -271,11 +262,7 @@ enum Step {
 
 /// While the hull is wider than `tolerance` the dimension along which $F$ changes most is
 /// bisected; then time alone, until its change is below `TIME_REFINEMENT * tolerance`.
-fn step<F: CollisionFunction<DIM>, const DIM: usize>(
-    domain: &Domain,
-    inclusion: &Inclusion,
-    tolerance: f64,
-) -> Step {
+fn step<F: CollisionFunction<DIM>, const DIM: usize>(domain: &Domain, inclusion: &Inclusion, tolerance: f64) -> Step {
     if inclusion.width > tolerance {
         let mut split: Option<(usize, f64)> = None;
         for d in 0..=F::PARAMETERS {
@@ -288,9 +275,7 @@ fn step<F: CollisionFunction<DIM>, const DIM: usize>(
         return split.map_or(Step::Report, |(d, midpoint)| Step::Bisect(d, midpoint));
     }
     match domain.midpoint(0) {
-        Some(midpoint) if inclusion.variation[0] > TIME_REFINEMENT * tolerance => {
-            Step::Refine(midpoint)
-        }
+        Some(midpoint) if inclusion.variation[0] > TIME_REFINEMENT * tolerance => Step::Refine(midpoint),
         _ => Step::Report,
     }
 }

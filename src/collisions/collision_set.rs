@@ -8,7 +8,9 @@ use super::{
     VertexVertexCollision,
 };
 use crate::broad_phase::BroadPhaseMethod;
-use crate::candidates::{Candidates, EdgeEdgeCandidate, EdgeVertexCandidate, FaceVertexCandidate, VertexVertexCandidate};
+use crate::candidates::{
+    Candidates, EdgeEdgeCandidate, EdgeVertexCandidate, FaceVertexCandidate, VertexVertexCandidate,
+};
 use crate::distance::{
     EdgeEdgeDistanceType, PointEdgeDistanceType, PointTriangleDistanceType, edge_edge_cross_squarednorm,
     edge_edge_distance, edge_edge_distance_type, edge_edge_mollifier_threshold, point_edge_distance,
@@ -84,11 +86,8 @@ impl Context<'_> {
         let (v0, v1) = (c.vertex0_id, c.vertex1_id);
         let s = point_point_distance(&point::<DIM>(self.vertices, v0), &point::<DIM>(self.vertices, v1));
         (s < self.active_below).then(|| {
-            let weight = if self.area_weighting {
-                0.5 * (self.mesh.vertex_area(v0) + self.mesh.vertex_area(v1))
-            } else {
-                1.0
-            };
+            let weight =
+                if self.area_weighting { 0.5 * (self.mesh.vertex_area(v0) + self.mesh.vertex_area(v1)) } else { 1.0 };
             Resolved::VertexVertex([v0, v1], weight)
         })
     }
@@ -96,7 +95,8 @@ impl Context<'_> {
     fn edge_vertex_candidate<const DIM: usize>(&self, c: &EdgeVertexCandidate) -> Option<Resolved> {
         let [e0, e1] = self.mesh.edges()[c.edge_id];
         let v = c.vertex_id;
-        let (p, a, b) = (point::<DIM>(self.vertices, v), point::<DIM>(self.vertices, e0), point::<DIM>(self.vertices, e1));
+        let (p, a, b) =
+            (point::<DIM>(self.vertices, v), point::<DIM>(self.vertices, e0), point::<DIM>(self.vertices, e1));
         let dtype = point_edge_distance_type(&p, &a, &b);
         if point_edge_distance(&p, &a, &b, dtype) >= self.active_below {
             return None;
@@ -201,7 +201,13 @@ impl Collisions {
     /// The collisions of `mesh` at `vertices` (flat row-major, [`CollisionMesh::ndof`] values)
     /// with activation distance `dhat` and thickness `dmin`, candidates found by `method`
     /// with inflation $(\hat d + d_{min}) / 2$; unweighted.
-    pub fn build(mesh: &CollisionMesh, vertices: &[f64], dhat: f64, dmin: f64, method: BroadPhaseMethod) -> Result<Self> {
+    pub fn build(
+        mesh: &CollisionMesh,
+        vertices: &[f64],
+        dhat: f64,
+        dmin: f64,
+        method: BroadPhaseMethod,
+    ) -> Result<Self> {
         Self::build_with_options(mesh, vertices, dhat, dmin, method, CollisionSetOptions::default())
     }
 
@@ -253,9 +259,13 @@ impl Collisions {
         check_candidate_ids("candidates.vv", &candidates.vv, |c| {
             [(c.vertex0_id, nv, "vertex"), (c.vertex1_id, nv, "vertex")]
         })?;
-        check_candidate_ids("candidates.ev", &candidates.ev, |c| [(c.edge_id, ne, "edge"), (c.vertex_id, nv, "vertex")])?;
+        check_candidate_ids("candidates.ev", &candidates.ev, |c| {
+            [(c.edge_id, ne, "edge"), (c.vertex_id, nv, "vertex")]
+        })?;
         check_candidate_ids("candidates.ee", &candidates.ee, |c| [(c.edge0_id, ne, "edge"), (c.edge1_id, ne, "edge")])?;
-        check_candidate_ids("candidates.fv", &candidates.fv, |c| [(c.face_id, nf, "face"), (c.vertex_id, nv, "vertex")])?;
+        check_candidate_ids("candidates.fv", &candidates.fv, |c| {
+            [(c.face_id, nf, "face"), (c.vertex_id, nv, "vertex")]
+        })?;
         if mesh.dim() == 2 && !(candidates.ee.is_empty() && candidates.fv.is_empty()) {
             return Err(Error::OutOfRange {
                 name: "candidates".into(),
@@ -297,14 +307,8 @@ impl Collisions {
             }
         }
 
-        let mut collisions = Collisions {
-            options,
-            dim: mesh.dim(),
-            mesh_sizes: mesh_sizes(mesh),
-            dhat,
-            dmin,
-            ..Default::default()
-        };
+        let mut collisions =
+            Collisions { options, dim: mesh.dim(), mesh_sizes: mesh_sizes(mesh), dhat, dmin, ..Default::default() };
         let mut vv_raw = Vec::new();
         let mut ev_raw = Vec::new();
         let mut ee_raw = Vec::new();
@@ -324,10 +328,12 @@ impl Collisions {
         // are one collision whose weight is the sum of theirs; terms that cancel (to
         // rounding, with area weighting) leave no collision.
         vv_raw.par_sort_by_key(|&(ids, _)| ids);
-        collisions.vv = merge(vv_raw, |(ids, _)| *ids, |(_, w)| w, |(ids, weight)| VertexVertexCollision {
-            vertex_ids: ids,
-            weight,
-        });
+        collisions.vv = merge(
+            vv_raw,
+            |(ids, _)| *ids,
+            |(_, w)| w,
+            |(ids, weight)| VertexVertexCollision { vertex_ids: ids, weight },
+        );
         ev_raw.par_sort_by_key(|c| (c.edge_id, c.vertex_id));
         collisions.ev = merge(ev_raw, |c| (c.edge_id, c.vertex_id), |c| &mut c.weight, |c| c);
         if improved {
@@ -412,7 +418,14 @@ impl Collisions {
                     "the mesh the collisions were built for ({}D, {} vertices, {} edges, {} faces, {} planes)",
                     self.dim, self.mesh_sizes[0], self.mesh_sizes[1], self.mesh_sizes[2], self.mesh_sizes[3]
                 ),
-                got: format!("{}D, {} vertices, {} edges, {} faces, {} planes", mesh.dim(), sizes[0], sizes[1], sizes[2], sizes[3]),
+                got: format!(
+                    "{}D, {} vertices, {} edges, {} faces, {} planes",
+                    mesh.dim(),
+                    sizes[0],
+                    sizes[1],
+                    sizes[2],
+                    sizes[3]
+                ),
             });
         }
         Ok(())

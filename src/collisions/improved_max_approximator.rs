@@ -30,8 +30,8 @@
 //! candidate, not per mesh valence; the vertex term uses the interior flag, so on open
 //! surfaces the sum is not exact, as in ipctk).
 
-use super::collision_set::{Context, Resolved};
 use super::EdgeEdgeCollision;
+use super::collision_set::{Context, Resolved};
 use crate::candidates::{EdgeEdgeCandidate, EdgeVertexCandidate, FaceVertexCandidate};
 use crate::distance::{
     EdgeEdgeDistanceType, PointEdgeDistanceType, edge_edge_cross_squarednorm, edge_edge_mollifier_threshold,
@@ -148,7 +148,15 @@ impl Context<'_> {
 
     /// Edge `e` against vertex `v`, the endpoint `i` of edge `f`, carried by the nearly
     /// parallel pair `(e, f)` so it keeps that pair's mollifier.
-    fn mollified_edge_vertex_term(&self, e: usize, f: usize, i: usize, v: usize, eps_x: f64, weight: f64) -> Option<Resolved> {
+    fn mollified_edge_vertex_term(
+        &self,
+        e: usize,
+        f: usize,
+        i: usize,
+        v: usize,
+        eps_x: f64,
+        weight: f64,
+    ) -> Option<Resolved> {
         use EdgeEdgeDistanceType::*;
         let ([e0, e1], [f0, f1]) = (self.mesh.edges()[e], self.mesh.edges()[f]);
         let x = |k| point::<3>(self.vertices, k);

@@ -29,13 +29,22 @@ macro_rules! impl_vertex_vertex {
                 self.weight
             }
             fn distance<D: Scalar>(&self, x: &SVector<D, $n>) -> D {
-                point_point_distance::<D, $dim>(&x.fixed_rows::<$dim>(0).into_owned(), &x.fixed_rows::<$dim>($dim).into_owned())
+                point_point_distance::<D, $dim>(
+                    &x.fixed_rows::<$dim>(0).into_owned(),
+                    &x.fixed_rows::<$dim>($dim).into_owned(),
+                )
             }
             fn distance_gradient(&self, x: &SVector<f64, $n>) -> SVector<f64, $n> {
-                point_point_distance_gradient::<$dim, $n>(&x.fixed_rows::<$dim>(0).into_owned(), &x.fixed_rows::<$dim>($dim).into_owned())
+                point_point_distance_gradient::<$dim, $n>(
+                    &x.fixed_rows::<$dim>(0).into_owned(),
+                    &x.fixed_rows::<$dim>($dim).into_owned(),
+                )
             }
             fn distance_hessian(&self, x: &SVector<f64, $n>) -> SMatrix<f64, $n, $n> {
-                point_point_distance_hessian::<$dim, $n>(&x.fixed_rows::<$dim>(0).into_owned(), &x.fixed_rows::<$dim>($dim).into_owned())
+                point_point_distance_hessian::<$dim, $n>(
+                    &x.fixed_rows::<$dim>(0).into_owned(),
+                    &x.fixed_rows::<$dim>($dim).into_owned(),
+                )
             }
         }
     };

@@ -3,15 +3,9 @@
 use nalgebra::{SMatrix, SVector, Vector3};
 
 use super::edge_edge_distance_type::{EdgeEdgeDistanceType, edge_edge_distance_type};
-use super::line_line_distance::{
-    line_line_distance, line_line_distance_gradient, line_line_distance_hessian,
-};
-use super::point_line_distance::{
-    add_point_line_gradient, add_point_line_hessian, point_line_distance,
-};
-use super::point_point_distance::{
-    add_point_point_gradient, add_point_point_hessian, point_point_distance,
-};
+use super::line_line_distance::{line_line_distance, line_line_distance_gradient, line_line_distance_hessian};
+use super::point_line_distance::{add_point_line_gradient, add_point_line_hessian, point_line_distance};
+use super::point_point_distance::{add_point_point_gradient, add_point_point_hessian, point_point_distance};
 use super::stencil::impl_stencil_energy;
 use crate::scalar::{Scalar, re};
 
@@ -50,9 +44,7 @@ fn resolve<D: Scalar>(
     dtype: EdgeEdgeDistanceType,
 ) -> EdgeEdgeDistanceType {
     match dtype {
-        EdgeEdgeDistanceType::AUTO => {
-            edge_edge_distance_type(&ea0.map(re), &ea1.map(re), &eb0.map(re), &eb1.map(re))
-        }
+        EdgeEdgeDistanceType::AUTO => edge_edge_distance_type(&ea0.map(re), &ea1.map(re), &eb0.map(re), &eb1.map(re)),
         other => other,
     }
 }
@@ -124,9 +116,7 @@ pub struct EdgeEdgeDistance {
 
 impl Default for EdgeEdgeDistance {
     fn default() -> Self {
-        Self {
-            dtype: EdgeEdgeDistanceType::AUTO,
-        }
+        Self { dtype: EdgeEdgeDistanceType::AUTO }
     }
 }
 

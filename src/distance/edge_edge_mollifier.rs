@@ -3,8 +3,7 @@ use nalgebra::{SMatrix, SVector, Vector3};
 use crate::scalar::Scalar;
 
 use super::edge_edge_cross_squarednorm::{
-    edge_edge_cross_squarednorm, edge_edge_cross_squarednorm_gradient,
-    edge_edge_cross_squarednorm_hessian,
+    edge_edge_cross_squarednorm, edge_edge_cross_squarednorm_gradient, edge_edge_cross_squarednorm_hessian,
 };
 use super::mollifier::{mollifier, mollifier_derivative, mollifier_second_derivative};
 use super::stencil::impl_stencil_energy;
@@ -61,8 +60,7 @@ pub fn edge_edge_mollifier_hessian(
     }
     let grad = edge_edge_cross_squarednorm_gradient(ea0, ea1, eb0, eb1);
     let hess = edge_edge_cross_squarednorm_hessian(ea0, ea1, eb0, eb1);
-    mollifier_second_derivative(x, eps_x) * grad * grad.transpose()
-        + mollifier_derivative(x, eps_x) * hess
+    mollifier_second_derivative(x, eps_x) * grad * grad.transpose() + mollifier_derivative(x, eps_x) * hess
 }
 
 /// [`edge_edge_mollifier`] as an energy of the flattened (ea0, ea1, eb0, eb1).

@@ -2,9 +2,7 @@
 
 use nalgebra::{SMatrix, SVector, Vector3};
 
-use super::point_plane_distance::{
-    add_point_plane_gradient, add_point_plane_hessian, point_plane_distance,
-};
+use super::point_plane_distance::{add_point_plane_gradient, add_point_plane_hessian, point_plane_distance};
 use super::stencil::impl_stencil_energy;
 use crate::scalar::Scalar;
 
@@ -38,12 +36,7 @@ fn point_plane_stencil<D: Scalar>(
 }
 
 /// Coefficients of the map: point-plane vertex k = Σ_i `MAP[k][i]` edge-edge vertex i.
-const MAP: [[f64; 4]; 4] = [
-    [1.0, 0.0, -1.0, 0.0],
-    [0.0, 0.0, 0.0, 0.0],
-    [-1.0, 1.0, 0.0, 0.0],
-    [0.0, 0.0, -1.0, 1.0],
-];
+const MAP: [[f64; 4]; 4] = [[1.0, 0.0, -1.0, 0.0], [0.0, 0.0, 0.0, 0.0], [-1.0, 1.0, 0.0, 0.0], [0.0, 0.0, -1.0, 1.0]];
 
 /// Gradient of [`line_line_distance`] with respect to (ea0, ea1, eb0, eb1): $A^T g$ with $g$
 /// the point-plane gradient at (w, 0, u, v) and $A$ the map to that stencil.

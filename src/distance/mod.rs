@@ -39,32 +39,6 @@ mod point_point_distance;
 mod point_triangle_distance;
 mod point_triangle_distance_type;
 
-pub use point_edge_distance::{
-    PointEdgeDistance, point_edge_distance, point_edge_distance_gradient,
-    point_edge_distance_hessian,
-};
-pub use point_edge_distance_type::{PointEdgeDistanceType, point_edge_distance_type};
-pub use point_line_distance::{
-    PointLineDistance, point_line_distance, point_line_distance_gradient,
-    point_line_distance_hessian,
-};
-pub use point_plane_distance::{
-    PointPlaneDistance, PointPlaneDistanceFromNormal, point_plane_distance,
-    point_plane_distance_from_normal, point_plane_distance_from_normal_gradient,
-    point_plane_distance_from_normal_hessian, point_plane_distance_gradient,
-    point_plane_distance_hessian,
-};
-pub use point_point_distance::{
-    PointPointDistance, point_point_distance, point_point_distance_gradient,
-    point_point_distance_hessian,
-};
-pub use point_triangle_distance::{
-    PointTriangleDistance, point_triangle_distance, point_triangle_distance_gradient,
-    point_triangle_distance_hessian,
-};
-pub use point_triangle_distance_type::{
-    PointTriangleDistanceType, is_triangle_degenerate, point_triangle_distance_type,
-};
 pub use edge_edge_cross_squarednorm::{
     EdgeEdgeCrossSquaredNorm, edge_edge_cross_squarednorm, edge_edge_cross_squarednorm_gradient,
     edge_edge_cross_squarednorm_hessian,
@@ -73,14 +47,34 @@ pub use edge_edge_distance::{
     EdgeEdgeDistance, edge_edge_distance, edge_edge_distance_gradient, edge_edge_distance_hessian,
 };
 pub use edge_edge_distance_type::{
-    EDGE_EDGE_PARALLEL_THRESHOLD, EdgeEdgeDistanceType, edge_edge_distance_type,
-    edge_edge_parallel_distance_type,
+    EDGE_EDGE_PARALLEL_THRESHOLD, EdgeEdgeDistanceType, edge_edge_distance_type, edge_edge_parallel_distance_type,
 };
 pub use edge_edge_mollifier::{
-    EdgeEdgeMollifier, edge_edge_mollifier, edge_edge_mollifier_gradient,
-    edge_edge_mollifier_hessian, edge_edge_mollifier_threshold,
+    EdgeEdgeMollifier, edge_edge_mollifier, edge_edge_mollifier_gradient, edge_edge_mollifier_hessian,
+    edge_edge_mollifier_threshold,
 };
 pub use line_line_distance::{
     LineLineDistance, line_line_distance, line_line_distance_gradient, line_line_distance_hessian,
 };
 pub use mollifier::{Mollifier, mollifier, mollifier_derivative, mollifier_second_derivative};
+pub use point_edge_distance::{
+    PointEdgeDistance, point_edge_distance, point_edge_distance_gradient, point_edge_distance_hessian,
+};
+pub use point_edge_distance_type::{PointEdgeDistanceType, point_edge_distance_type};
+pub use point_line_distance::{
+    PointLineDistance, point_line_distance, point_line_distance_gradient, point_line_distance_hessian,
+};
+pub use point_plane_distance::{
+    PointPlaneDistance, PointPlaneDistanceFromNormal, point_plane_distance, point_plane_distance_from_normal,
+    point_plane_distance_from_normal_gradient, point_plane_distance_from_normal_hessian, point_plane_distance_gradient,
+    point_plane_distance_hessian,
+};
+pub use point_point_distance::{
+    PointPointDistance, point_point_distance, point_point_distance_gradient, point_point_distance_hessian,
+};
+pub use point_triangle_distance::{
+    PointTriangleDistance, point_triangle_distance, point_triangle_distance_gradient, point_triangle_distance_hessian,
+};
+pub use point_triangle_distance_type::{
+    PointTriangleDistanceType, is_triangle_degenerate, point_triangle_distance_type,
+};

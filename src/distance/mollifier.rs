@@ -15,20 +15,12 @@ pub fn mollifier<D: Scalar>(x: D, eps_x: f64) -> D {
 
 /// $m'(x) = 2/\epsilon_x - 2x/\epsilon_x^2$ for $x < \epsilon_x$, 0 beyond.
 pub fn mollifier_derivative(x: f64, eps_x: f64) -> f64 {
-    if x < eps_x {
-        2.0 * (eps_x - x) / (eps_x * eps_x)
-    } else {
-        0.0
-    }
+    if x < eps_x { 2.0 * (eps_x - x) / (eps_x * eps_x) } else { 0.0 }
 }
 
 /// $m''(x) = -2/\epsilon_x^2$ for $x < \epsilon_x$, 0 beyond.
 pub fn mollifier_second_derivative(x: f64, eps_x: f64) -> f64 {
-    if x < eps_x {
-        -2.0 / (eps_x * eps_x)
-    } else {
-        0.0
-    }
+    if x < eps_x { -2.0 / (eps_x * eps_x) } else { 0.0 }
 }
 
 /// [`mollifier`] as a one-dof energy of $x$, with threshold `eps_x`.

@@ -3,12 +3,8 @@
 use nalgebra::{SMatrix, SVector};
 
 use super::point_edge_distance_type::{PointEdgeDistanceType, point_edge_distance_type};
-use super::point_line_distance::{
-    add_point_line_gradient, add_point_line_hessian, point_line_distance,
-};
-use super::point_point_distance::{
-    add_point_point_gradient, add_point_point_hessian, point_point_distance,
-};
+use super::point_line_distance::{add_point_line_gradient, add_point_line_hessian, point_line_distance};
+use super::point_point_distance::{add_point_point_gradient, add_point_point_hessian, point_point_distance};
 use super::stencil::impl_stencil_energy;
 use crate::scalar::Scalar;
 

@@ -2,12 +2,8 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use super::point_point_distance::{
-    add_point_point_gradient, add_point_point_hessian, point_point_distance,
-};
-use super::stencil::{
-    add_relative_gradient_blocks, add_relative_hessian_blocks, impl_stencil_energy,
-};
+use super::point_point_distance::{add_point_point_gradient, add_point_point_hessian, point_point_distance};
+use super::stencil::{add_relative_gradient_blocks, add_relative_hessian_blocks, impl_stencil_energy};
 use crate::scalar::{Scalar, re};
 
 /// Squared distance between the point `p` and the line through `e0` and `e1`:
@@ -21,12 +17,7 @@ pub fn point_line_distance<D: Scalar, const DIM: usize>(
     e0: &SVector<D, DIM>,
     e1: &SVector<D, DIM>,
 ) -> D {
-    const {
-        assert!(
-            DIM == 2 || DIM == 3,
-            "point_line_distance is defined in 2D and 3D"
-        )
-    };
+    const { assert!(DIM == 2 || DIM == 3, "point_line_distance is defined in 2D and 3D") };
     let e = e1 - e0;
     let e_squared = e.dot(&e);
     if re(e_squared) == 0.0 {

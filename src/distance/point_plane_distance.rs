@@ -3,13 +3,9 @@
 
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
-use super::point_line_distance::{
-    add_point_line_gradient, add_point_line_hessian, point_line_distance,
-};
+use super::point_line_distance::{add_point_line_gradient, add_point_line_hessian, point_line_distance};
 use super::point_point_distance::point_point_distance;
-use super::stencil::{
-    add_relative_gradient_blocks, add_relative_hessian_blocks, impl_stencil_energy,
-};
+use super::stencil::{add_relative_gradient_blocks, add_relative_hessian_blocks, impl_stencil_energy};
 use crate::scalar::{Scalar, re};
 
 /// Squared distance between the point `p` and the plane of the triangle `(t0, t1, t2)`:
@@ -96,27 +92,12 @@ pub(crate) fn add_point_plane_gradient<const N: usize>(
     if m == 0.0 {
         let [i, j] = longest_edge(&[*t0, *t1, *t2]);
         let t = [t0, t1, t2];
-        return add_point_line_gradient(
-            out,
-            p,
-            t[i],
-            t[j],
-            [vertices[0], vertices[i + 1], vertices[j + 1]],
-        );
+        return add_point_line_gradient(out, p, t[i], t[j], [vertices[0], vertices[i + 1], vertices[j + 1]]);
     }
     let s = n.dot(&w);
     let (c_s, c_m) = (2.0 * s / m, s * s / (m * m));
-    let blocks = [
-        c_s * n,
-        c_s * b.cross(&w) - 2.0 * c_m * b.cross(&n),
-        c_s * w.cross(&a) - 2.0 * c_m * n.cross(&a),
-    ];
-    add_relative_gradient_blocks(
-        out,
-        &blocks,
-        vertices[1],
-        &[vertices[0], vertices[2], vertices[3]],
-    );
+    let blocks = [c_s * n, c_s * b.cross(&w) - 2.0 * c_m * b.cross(&n), c_s * w.cross(&a) - 2.0 * c_m * n.cross(&a)];
+    add_relative_gradient_blocks(out, &blocks, vertices[1], &[vertices[0], vertices[2], vertices[3]]);
 }
 
 /// Adds the point-plane Hessian at stencil vertices `vertices = [p, t0, t1, t2]`.
@@ -134,21 +115,11 @@ pub(crate) fn add_point_plane_hessian<const N: usize>(
     if m == 0.0 {
         let [i, j] = longest_edge(&[*t0, *t1, *t2]);
         let t = [t0, t1, t2];
-        return add_point_line_hessian(
-            out,
-            p,
-            t[i],
-            t[j],
-            [vertices[0], vertices[i + 1], vertices[j + 1]],
-        );
+        return add_point_line_hessian(out, p, t[i], t[j], [vertices[0], vertices[i + 1], vertices[j + 1]]);
     }
     let s = n.dot(&w);
     let ratio = s / m;
-    let u = [
-        n,
-        b.cross(&w) - 2.0 * ratio * b.cross(&n),
-        w.cross(&a) - 2.0 * ratio * n.cross(&a),
-    ];
+    let u = [n, b.cross(&w) - 2.0 * ratio * b.cross(&n), w.cross(&a) - 2.0 * ratio * n.cross(&a)];
     let (c_u, c_s, c_m) = (2.0 / m, 2.0 * ratio, ratio * ratio);
 
     let ab = a.dot(&b);
@@ -167,17 +138,8 @@ pub(crate) fn add_point_plane_hessian<const N: usize>(
     let h_aa = uu(1, 1) - c_m * hm_aa;
     let h_ab = uu(1, 2) + c_s * hs_ab - c_m * hm_ab;
     let h_bb = uu(2, 2) - c_m * hm_bb;
-    let blocks = [
-        [h_ww, h_wa, h_wb],
-        [h_wa.transpose(), h_aa, h_ab],
-        [h_wb.transpose(), h_ab.transpose(), h_bb],
-    ];
-    add_relative_hessian_blocks(
-        out,
-        &blocks,
-        vertices[1],
-        &[vertices[0], vertices[2], vertices[3]],
-    );
+    let blocks = [[h_ww, h_wa, h_wb], [h_wa.transpose(), h_aa, h_ab], [h_wb.transpose(), h_ab.transpose(), h_bb]];
+    add_relative_hessian_blocks(out, &blocks, vertices[1], &[vertices[0], vertices[2], vertices[3]]);
 }
 
 /// Squared distance between the point `p` and the plane through `origin` with normal

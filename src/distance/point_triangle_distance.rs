@@ -2,18 +2,10 @@
 
 use nalgebra::{SMatrix, SVector, Vector3};
 
-use super::point_line_distance::{
-    add_point_line_gradient, add_point_line_hessian, point_line_distance,
-};
-use super::point_plane_distance::{
-    add_point_plane_gradient, add_point_plane_hessian, point_plane_distance,
-};
-use super::point_point_distance::{
-    add_point_point_gradient, add_point_point_hessian, point_point_distance,
-};
-use super::point_triangle_distance_type::{
-    PointTriangleDistanceType, point_triangle_distance_type,
-};
+use super::point_line_distance::{add_point_line_gradient, add_point_line_hessian, point_line_distance};
+use super::point_plane_distance::{add_point_plane_gradient, add_point_plane_hessian, point_plane_distance};
+use super::point_point_distance::{add_point_point_gradient, add_point_point_hessian, point_point_distance};
+use super::point_triangle_distance_type::{PointTriangleDistanceType, point_triangle_distance_type};
 use super::stencil::impl_stencil_energy;
 use crate::scalar::Scalar;
 
@@ -33,11 +25,7 @@ fn feature<D: Scalar>(
     dtype: PointTriangleDistanceType,
 ) -> Feature {
     use PointTriangleDistanceType::*;
-    let dtype = if dtype == AUTO {
-        point_triangle_distance_type(p, t0, t1, t2)
-    } else {
-        dtype
-    };
+    let dtype = if dtype == AUTO { point_triangle_distance_type(p, t0, t1, t2) } else { dtype };
     match dtype {
         P_T0 => Feature::Vertex(1),
         P_T1 => Feature::Vertex(2),

@@ -31,16 +31,10 @@ pub enum PointTriangleDistanceType {
     AUTO,
 }
 
-const VERTEX_TYPES: [PointTriangleDistanceType; 3] = [
-    PointTriangleDistanceType::P_T0,
-    PointTriangleDistanceType::P_T1,
-    PointTriangleDistanceType::P_T2,
-];
-const EDGE_TYPES: [PointTriangleDistanceType; 3] = [
-    PointTriangleDistanceType::P_E0,
-    PointTriangleDistanceType::P_E1,
-    PointTriangleDistanceType::P_E2,
-];
+const VERTEX_TYPES: [PointTriangleDistanceType; 3] =
+    [PointTriangleDistanceType::P_T0, PointTriangleDistanceType::P_T1, PointTriangleDistanceType::P_T2];
+const EDGE_TYPES: [PointTriangleDistanceType; 3] =
+    [PointTriangleDistanceType::P_E0, PointTriangleDistanceType::P_E1, PointTriangleDistanceType::P_E2];
 
 /// Triangles thinner than this relative to their longest edge (height / length, squared)
 /// count as degenerate: their normal is then mostly rounding error.
@@ -52,10 +46,7 @@ const DEGENERATE_RELATIVE_HEIGHT_SQUARED: f64 = 2.5e-16;
 /// longest edge is below $1.6 \cdot 10^{-8} \ell$ (the tolerance of the edge-edge parallel test).
 pub fn is_triangle_degenerate(t0: &Vector3<f64>, t1: &Vector3<f64>, t2: &Vector3<f64>) -> bool {
     let normal = (t1 - t0).cross(&(t2 - t0));
-    let longest_squared = (t1 - t0)
-        .norm_squared()
-        .max((t2 - t1).norm_squared())
-        .max((t0 - t2).norm_squared());
+    let longest_squared = (t1 - t0).norm_squared().max((t2 - t1).norm_squared()).max((t0 - t2).norm_squared());
     normal.norm_squared() <= DEGENERATE_RELATIVE_HEIGHT_SQUARED * longest_squared * longest_squared
 }
 

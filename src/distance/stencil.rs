@@ -12,10 +12,7 @@ use crate::scalar::Scalar;
 
 /// Vertex `i` of a row-flattened stencil `x = (x0, y0, z0, x1, ...)`.
 #[inline(always)]
-pub(crate) fn vertex<D: Scalar, const DIM: usize, const N: usize>(
-    x: &SVector<D, N>,
-    i: usize,
-) -> SVector<D, DIM> {
+pub(crate) fn vertex<D: Scalar, const DIM: usize, const N: usize>(x: &SVector<D, N>, i: usize) -> SVector<D, DIM> {
     x.fixed_rows::<DIM>(i * DIM).into_owned()
 }
 
@@ -144,11 +141,7 @@ pub(crate) fn matrix_cross(c: &Vector3<f64>) -> Matrix3<f64> {
 
 /// The 12-dof Hessian of $f(u, v)$ with $u = e_{a1} - e_{a0}$, $v = e_{b1} - e_{b0}$, given
 /// its blocks $\partial_{uu} f$, $\partial_{uv} f$ (rows u, columns v) and $\partial_{vv} f$.
-pub(crate) fn edge_edge_split(
-    h_uu: &Matrix3<f64>,
-    h_uv: &Matrix3<f64>,
-    h_vv: &Matrix3<f64>,
-) -> SMatrix<f64, 12, 12> {
+pub(crate) fn edge_edge_split(h_uu: &Matrix3<f64>, h_uv: &Matrix3<f64>, h_vv: &Matrix3<f64>) -> SMatrix<f64, 12, 12> {
     // Vertex k enters u (k < 2) or v (k >= 2) with sign -1 (first vertex) or +1 (second).
     let sign = [-1.0, 1.0, -1.0, 1.0];
     let h_vu = h_uv.transpose();

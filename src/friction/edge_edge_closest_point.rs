@@ -62,8 +62,10 @@ pub fn edge_edge_closest_point_jacobian(
     // determinant's.
     let det_a = 2.0 * (ab * b - bb * a);
     let det_b = 2.0 * (ab * a - aa * b);
-    let alpha_blocks = [(br * b - bb * r) - alpha * det_a, (br * a + ab * r - 2.0 * ar * b) - alpha * det_b, ab * b - bb * a];
-    let beta_blocks = [(2.0 * br * a - ar * b - ab * r) - beta * det_a, (aa * r - ar * a) - beta * det_b, aa * b - ab * a];
+    let alpha_blocks =
+        [(br * b - bb * r) - alpha * det_a, (br * a + ab * r - 2.0 * ar * b) - alpha * det_b, ab * b - bb * a];
+    let beta_blocks =
+        [(2.0 * br * a - ar * b - ab * r) - beta * det_a, (aa * r - ar * a) - beta * det_b, aa * b - ab * a];
     // a = ea1 - ea0, b = eb1 - eb0, r = eb0 - ea0.
     for (row, blocks) in [(0, alpha_blocks), (1, beta_blocks)] {
         let [ga, gb, gr] = blocks.map(|g| g / determinant);

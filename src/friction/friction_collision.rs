@@ -85,7 +85,11 @@ impl FrictionCollision {
     fn tangential_map<const N: usize>(&self) -> SMatrix<f64, 2, N> {
         let dim = self.dim;
         SMatrix::from_fn(|k, j| {
-            if k < self.tangent_dim() { self.relative_velocity_weights[j / dim] * self.tangent_basis[(j % dim, k)] } else { 0.0 }
+            if k < self.tangent_dim() {
+                self.relative_velocity_weights[j / dim] * self.tangent_basis[(j % dim, k)]
+            } else {
+                0.0
+            }
         })
     }
 }
@@ -118,7 +122,11 @@ impl FrictionCollisionEnergy<'_> {
         let c = self.collision;
         let u = SVector::<f64, 2>::from_column_slice(u);
         let y = u.norm();
-        let identity = if c.dim == 3 { SMatrix::<f64, 2, 2>::identity() } else { SMatrix::from_diagonal(&SVector::<f64, 2>::new(1.0, 0.0)) };
+        let identity = if c.dim == 3 {
+            SMatrix::<f64, 2, 2>::identity()
+        } else {
+            SMatrix::from_diagonal(&SVector::<f64, 2>::new(1.0, 0.0))
+        };
         let f1_over_y = smooth_mu_f1_over_x(y, c.mu_s, c.mu_k, self.eps_v);
         if y == 0.0 {
             return f1_over_y * identity;

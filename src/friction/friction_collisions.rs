@@ -81,7 +81,11 @@ impl Lagged<'_> {
             FrictionCoefficients::Uniform { mu_s, mu_k } => (mu_s, mu_k),
             FrictionCoefficients::PerVertex { mu_s, mu_k } => {
                 let side = |mu: &[f64], positive: bool| -> f64 {
-                    ids.iter().zip(c).filter(|(_, w)| (**w > 0.0) == positive && **w != 0.0).map(|(&v, w)| w.abs() * mu[v]).sum()
+                    ids.iter()
+                        .zip(c)
+                        .filter(|(_, w)| (**w > 0.0) == positive && **w != 0.0)
+                        .map(|(&v, w)| w.abs() * mu[v])
+                        .sum()
                 };
                 let blend = |mu: &[f64]| 0.5 * (side(mu, true) + side(mu, false));
                 (blend(mu_s), blend(mu_k))
@@ -145,7 +149,13 @@ impl FrictionCollisions {
     ) -> Result<Self> {
         check_nonnegative("mu", mu)?;
         let barrier = BarrierPotential::new(dhat)?.with_stiffness(barrier_stiffness);
-        Self::build_with_coefficients(mesh, vertices, collisions, &barrier, FrictionCoefficients::Uniform { mu_s: mu, mu_k: mu })
+        Self::build_with_coefficients(
+            mesh,
+            vertices,
+            collisions,
+            &barrier,
+            FrictionCoefficients::Uniform { mu_s: mu, mu_k: mu },
+        )
     }
 
     /// Friction collisions with normal forces from `barrier` (its barrier, $\hat d$ and
@@ -201,7 +211,14 @@ impl FrictionCollisions {
             .par_iter()
             .map(|c| {
                 let [v0, v1] = c.vertex_ids;
-                lagged.collision::<6, _>(c, K::VertexVertex, 3, [0.0; 2], point_point_tangent_basis(&x(v0), &x(v1)), &[1.0, -1.0])
+                lagged.collision::<6, _>(
+                    c,
+                    K::VertexVertex,
+                    3,
+                    [0.0; 2],
+                    point_point_tangent_basis(&x(v0), &x(v1)),
+                    &[1.0, -1.0],
+                )
             })
             .collect();
         self.ev = collisions
@@ -345,7 +362,14 @@ impl FrictionCollisions {
                     "the mesh the friction collisions were built for ({}D, {v} vertices, {e} edges, {f} faces, {p} planes)",
                     self.dim
                 ),
-                got: format!("{}D, {} vertices, {} edges, {} faces, {} planes", mesh.dim(), sizes[0], sizes[1], sizes[2], sizes[3]),
+                got: format!(
+                    "{}D, {} vertices, {} edges, {} faces, {} planes",
+                    mesh.dim(),
+                    sizes[0],
+                    sizes[1],
+                    sizes[2],
+                    sizes[3]
+                ),
             });
         }
         Ok(())

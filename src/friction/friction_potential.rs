@@ -30,15 +30,47 @@ macro_rules! for_each_list {
     ($collisions:expr, |$list:ident, $n:ident| $body:block) => {{
         let collisions: &FrictionCollisions = $collisions;
         if collisions.dim() == 2 {
-            { const $n: usize = 4; let $list: &[FrictionCollision] = collisions.vv(); $body }
-            { const $n: usize = 6; let $list: &[FrictionCollision] = collisions.ev(); $body }
-            { const $n: usize = 2; let $list: &[FrictionCollision] = collisions.pv(); $body }
+            {
+                const $n: usize = 4;
+                let $list: &[FrictionCollision] = collisions.vv();
+                $body
+            }
+            {
+                const $n: usize = 6;
+                let $list: &[FrictionCollision] = collisions.ev();
+                $body
+            }
+            {
+                const $n: usize = 2;
+                let $list: &[FrictionCollision] = collisions.pv();
+                $body
+            }
         } else {
-            { const $n: usize = 6; let $list: &[FrictionCollision] = collisions.vv(); $body }
-            { const $n: usize = 9; let $list: &[FrictionCollision] = collisions.ev(); $body }
-            { const $n: usize = 12; let $list: &[FrictionCollision] = collisions.ee(); $body }
-            { const $n: usize = 12; let $list: &[FrictionCollision] = collisions.fv(); $body }
-            { const $n: usize = 3; let $list: &[FrictionCollision] = collisions.pv(); $body }
+            {
+                const $n: usize = 6;
+                let $list: &[FrictionCollision] = collisions.vv();
+                $body
+            }
+            {
+                const $n: usize = 9;
+                let $list: &[FrictionCollision] = collisions.ev();
+                $body
+            }
+            {
+                const $n: usize = 12;
+                let $list: &[FrictionCollision] = collisions.ee();
+                $body
+            }
+            {
+                const $n: usize = 12;
+                let $list: &[FrictionCollision] = collisions.fv();
+                $body
+            }
+            {
+                const $n: usize = 3;
+                let $list: &[FrictionCollision] = collisions.pv();
+                $body
+            }
         }
     }};
 }
@@ -80,7 +112,12 @@ impl FrictionPotential {
     }
 
     /// $\nabla_v D$: dense, [`CollisionMesh::ndof`] long.
-    pub fn gradient(&self, collisions: &FrictionCollisions, mesh: &CollisionMesh, velocities: &[f64]) -> Result<Vec<f64>> {
+    pub fn gradient(
+        &self,
+        collisions: &FrictionCollisions,
+        mesh: &CollisionMesh,
+        velocities: &[f64],
+    ) -> Result<Vec<f64>> {
         self.check(collisions, mesh, velocities)?;
         let mut gradient = vec![0.0; velocities.len()];
         for_each_list!(collisions, |list, N| {
@@ -116,7 +153,12 @@ impl FrictionPotential {
         });
         let mut hessian = HessianAssembly::new(HessianPattern::new(ndof / dim, dim, &stencils));
         for_each_list!(collisions, |list, N| {
-            hessian.add_local_hessians::<N, _>(list, velocities, |c, v| self.local_hessian::<N>(c, v, psd), assembly_psd);
+            hessian.add_local_hessians::<N, _>(
+                list,
+                velocities,
+                |c, v| self.local_hessian::<N>(c, v, psd),
+                assembly_psd,
+            );
         });
         Ok(hessian.into_sparse())
     }
@@ -129,7 +171,12 @@ impl FrictionPotential {
         }
     }
 
-    fn local_hessian<const N: usize>(&self, c: &FrictionCollision, v: &SVector<f64, N>, psd: PSDProjectionMethod) -> SMatrix<f64, N, N> {
+    fn local_hessian<const N: usize>(
+        &self,
+        c: &FrictionCollision,
+        v: &SVector<f64, N>,
+        psd: PSDProjectionMethod,
+    ) -> SMatrix<f64, N, N> {
         let energy = self.collision_energy(c);
         match self.derivatives {
             Derivatives::Handwritten => {
@@ -137,7 +184,11 @@ impl FrictionPotential {
                 if psd != PSDProjectionMethod::None {
                     inner = if c.dim == 2 {
                         let mut one = inner;
-                        if psd == PSDProjectionMethod::Clamp { one[(0, 0)] = one[(0, 0)].max(0.0) } else { one[(0, 0)] = one[(0, 0)].abs() }
+                        if psd == PSDProjectionMethod::Clamp {
+                            one[(0, 0)] = one[(0, 0)].max(0.0)
+                        } else {
+                            one[(0, 0)] = one[(0, 0)].abs()
+                        }
                         one
                     } else {
                         project_to_psd(&inner, psd)

@@ -73,7 +73,11 @@ pub fn point_edge_tangent_basis_2d<D: Scalar>(p: &Vector2<D>, e0: &Vector2<D>, e
 }
 
 /// $\partial\, \mathrm{vec}(T) / \partial (p, e_0, e_1)$ of [`point_edge_tangent_basis_2d`] (2x6).
-pub fn point_edge_tangent_basis_2d_jacobian(p: &Vector2<f64>, e0: &Vector2<f64>, e1: &Vector2<f64>) -> SMatrix<f64, 2, 6> {
+pub fn point_edge_tangent_basis_2d_jacobian(
+    p: &Vector2<f64>,
+    e0: &Vector2<f64>,
+    e1: &Vector2<f64>,
+) -> SMatrix<f64, 2, 6> {
     let e = e1 - e0;
     let mut jacobian = SMatrix::<f64, 2, 6>::zeros();
     if is_degenerate(e.dot(&e), 0.0) {

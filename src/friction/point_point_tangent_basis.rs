@@ -73,4 +73,3 @@ pub fn point_point_tangent_basis_2d_jacobian(p0: &Vector2<f64>, p1: &Vector2<f64
     jacobian.fixed_view_mut::<2, 2>(0, 2).copy_from(&j);
     jacobian
 }
-

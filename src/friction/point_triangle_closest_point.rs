@@ -57,11 +57,8 @@ pub fn point_triangle_closest_point_jacobian(
     // Gradients of the numerators and the determinant along (q, e0, e1).
     let det_e0 = 2.0 * (a11 * e0 - a01 * e1);
     let det_e1 = 2.0 * (a00 * e1 - a01 * e0);
-    let beta_blocks = [
-        a11 * e0 - a01 * e1,
-        (a11 * q - b1 * e1) - beta * det_e0,
-        (2.0 * b0 * e1 - b1 * e0 - a01 * q) - beta * det_e1,
-    ];
+    let beta_blocks =
+        [a11 * e0 - a01 * e1, (a11 * q - b1 * e1) - beta * det_e0, (2.0 * b0 * e1 - b1 * e0 - a01 * q) - beta * det_e1];
     let gamma_blocks = [
         a00 * e1 - a01 * e0,
         (2.0 * b1 * e0 - b0 * e1 - a01 * q) - gamma * det_e0,

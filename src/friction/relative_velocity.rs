@@ -6,7 +6,10 @@ use nalgebra::{SMatrix, SVector, Vector2, Vector3};
 use crate::scalar::Scalar;
 
 /// $v_{p_0} - v_{p_1}$ (2D or 3D).
-pub fn point_point_relative_velocity<D: Scalar, const DIM: usize>(dp0: &SVector<D, DIM>, dp1: &SVector<D, DIM>) -> SVector<D, DIM> {
+pub fn point_point_relative_velocity<D: Scalar, const DIM: usize>(
+    dp0: &SVector<D, DIM>,
+    dp1: &SVector<D, DIM>,
+) -> SVector<D, DIM> {
     dp0 - dp1
 }
 

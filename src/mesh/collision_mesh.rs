@@ -66,7 +66,12 @@ impl CollisionMesh {
     /// the full mesh) refer to, in increasing full-mesh order; interior vertices are left out.
     ///
     /// [`Self::to_full_vertex_id`] maps back, [`Self::vertices`] maps full-mesh positions in.
-    pub fn from_full_mesh(full_rest_positions: &[f64], dim: usize, edges: &[[usize; 2]], faces: &[[usize; 3]]) -> Result<Self> {
+    pub fn from_full_mesh(
+        full_rest_positions: &[f64],
+        dim: usize,
+        edges: &[[usize; 2]],
+        faces: &[[usize; 3]],
+    ) -> Result<Self> {
         let full_num_vertices = check_positions("full_rest_positions", full_rest_positions, dim, None)?;
         check_indices("edges", edges, full_num_vertices)?;
         check_indices("faces", faces, full_num_vertices)?;
@@ -79,7 +84,8 @@ impl CollisionMesh {
         for (i, &v) in full_vertex_ids.iter().enumerate() {
             collision_id[v] = i;
         }
-        let rest_positions = full_vertex_ids.iter().flat_map(|&v| &full_rest_positions[v * dim..(v + 1) * dim]).copied().collect();
+        let rest_positions =
+            full_vertex_ids.iter().flat_map(|&v| &full_rest_positions[v * dim..(v + 1) * dim]).copied().collect();
         let edges = edges.iter().map(|e| e.map(|v| collision_id[v])).collect();
         let faces = faces.iter().map(|f| f.map(|v| collision_id[v])).collect();
         Self::build(rest_positions, dim, edges, faces, full_vertex_ids, full_num_vertices)
@@ -107,7 +113,10 @@ impl CollisionMesh {
         if let Some(index) = edges.iter().position(|e| e[0] == e[1]) {
             return Err(Error::OutOfRange {
                 name: "edges".into(),
-                reason: format!("row {index} {:?} joins a vertex to itself; an edge needs 2 distinct vertices", edges[index]),
+                reason: format!(
+                    "row {index} {:?} joins a vertex to itself; an edge needs 2 distinct vertices",
+                    edges[index]
+                ),
             });
         }
         if let Some(index) = faces.iter().position(|f| f[0] == f[1] || f[1] == f[2] || f[2] == f[0]) {
@@ -118,15 +127,20 @@ impl CollisionMesh {
         }
         let faces_to_edges = faces_to_edges(&edges, &faces)?;
 
-        let vertex_vertex = Adjacency::from_pairs(
-            num_vertices,
-            edges.iter().flat_map(|e| [(e[0], e[1]), (e[1], e[0])]),
+        let vertex_vertex =
+            Adjacency::from_pairs(num_vertices, edges.iter().flat_map(|e| [(e[0], e[1]), (e[1], e[0])]));
+        let vertex_edge =
+            Adjacency::from_pairs(num_vertices, edges.iter().enumerate().flat_map(|(i, e)| [(e[0], i), (e[1], i)]));
+        let vertex_face =
+            Adjacency::from_pairs(num_vertices, faces.iter().enumerate().flat_map(|(i, f)| f.map(|v| (v, i))));
+        let edge_face = Adjacency::from_pairs(
+            edges.len(),
+            faces_to_edges.iter().enumerate().flat_map(|(i, fe)| fe.map(|e| (e, i))),
         );
-        let vertex_edge = Adjacency::from_pairs(num_vertices, edges.iter().enumerate().flat_map(|(i, e)| [(e[0], i), (e[1], i)]));
-        let vertex_face = Adjacency::from_pairs(num_vertices, faces.iter().enumerate().flat_map(|(i, f)| f.map(|v| (v, i))));
-        let edge_face = Adjacency::from_pairs(edges.len(), faces_to_edges.iter().enumerate().flat_map(|(i, fe)| fe.map(|e| (e, i))));
 
-        let codim_vertices = (0..num_vertices).filter(|&v| vertex_edge.neighbors(v).is_empty() && vertex_face.neighbors(v).is_empty()).collect();
+        let codim_vertices = (0..num_vertices)
+            .filter(|&v| vertex_edge.neighbors(v).is_empty() && vertex_face.neighbors(v).is_empty())
+            .collect();
         let codim_edges = (0..edges.len()).filter(|&e| edge_face.neighbors(e).is_empty()).collect();
         let vertex_areas = areas::vertex_areas(&rest_positions, dim, &edges, &faces);
         let edge_areas = areas::edge_areas(&rest_positions, dim, &edges, &faces, &faces_to_edges);
@@ -344,7 +358,8 @@ impl CollisionMesh {
         if self.dim == 2 {
             return vertex_edges.len() < 2;
         }
-        self.vertex_face.neighbors(vertex).is_empty() || vertex_edges.iter().any(|&e| self.edge_face.neighbors(e).len() == 1)
+        self.vertex_face.neighbors(vertex).is_empty()
+            || vertex_edges.iter().any(|&e| self.edge_face.neighbors(e).len() == 1)
     }
 }
 

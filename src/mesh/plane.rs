@@ -32,7 +32,10 @@ impl Plane {
         check_finite("normal", normal)?;
         let length = normal.iter().map(|n| n * n).sum::<f64>().sqrt();
         if !(length > 0.0 && length.is_finite()) {
-            return Err(Error::OutOfRange { name: "normal".into(), reason: format!("must be nonzero, got {normal:?}") });
+            return Err(Error::OutOfRange {
+                name: "normal".into(),
+                reason: format!("must be nonzero, got {normal:?}"),
+            });
         }
         let dim = origin.len();
         let mut plane = Self { origin: [0.0; 3], normal: [0.0; 3], dim };

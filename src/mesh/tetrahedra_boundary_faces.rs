@@ -19,12 +19,16 @@ pub fn tetrahedra_boundary_faces(positions: &[f64], tetrahedra: &[[usize; 4]]) -
     if let Some(index) = tetrahedra.iter().position(|t| (1..4).any(|i| t[..i].contains(&t[i]))) {
         return Err(Error::OutOfRange {
             name: "tetrahedra".into(),
-            reason: format!("row {index} {:?} repeats a vertex; a tetrahedron needs 4 distinct vertices", tetrahedra[index]),
+            reason: format!(
+                "row {index} {:?} repeats a vertex; a tetrahedron needs 4 distinct vertices",
+                tetrahedra[index]
+            ),
         });
     }
     let mut oriented = Vec::with_capacity(4 * tetrahedra.len());
     for &[a, b, c, d] in tetrahedra {
-        let (pa, pb, pc, pd) = (point::<3>(positions, a), point::<3>(positions, b), point::<3>(positions, c), point::<3>(positions, d));
+        let (pa, pb, pc, pd) =
+            (point::<3>(positions, a), point::<3>(positions, b), point::<3>(positions, c), point::<3>(positions, d));
         let volume6 = (pb - pa).dot(&(pc - pa).cross(&(pd - pa)));
         let faces = [[b, c, d], [a, d, c], [a, b, d], [a, c, b]];
         oriented.extend(faces.map(|f| if volume6 < 0.0 { [f[0], f[2], f[1]] } else { f }));

@@ -5,8 +5,8 @@ use nalgebra::{SMatrix, SVector};
 
 use super::assembly::{HessianAssembly, HessianPattern, add_local_gradients, sum_local_values};
 use crate::collisions::{
-    CollisionStencil, Collisions, Stencil, EdgeEdgeCollision, EdgeVertexCollision, FaceVertexCollision, PlaneVertexCollision,
-    VertexVertexCollision,
+    CollisionStencil, Collisions, EdgeEdgeCollision, EdgeVertexCollision, FaceVertexCollision, PlaneVertexCollision,
+    Stencil, VertexVertexCollision,
 };
 use crate::error::{Error, Result};
 use crate::linalg::PSDProjectionMethod;
@@ -17,8 +17,11 @@ pub trait LocalPotential: Sync {
     /// The energy of `collision` at `x`.
     fn local_value<const N: usize, C: CollisionStencil<N>>(&self, collision: &C, x: &SVector<f64, N>) -> f64;
     /// Its gradient with respect to `x`.
-    fn local_gradient<const N: usize, C: CollisionStencil<N>>(&self, collision: &C, x: &SVector<f64, N>)
-    -> SVector<f64, N>;
+    fn local_gradient<const N: usize, C: CollisionStencil<N>>(
+        &self,
+        collision: &C,
+        x: &SVector<f64, N>,
+    ) -> SVector<f64, N>;
     /// Its Hessian with respect to `x`.
     fn local_hessian<const N: usize, C: CollisionStencil<N>>(
         &self,
@@ -33,15 +36,47 @@ macro_rules! for_each_list {
     ($collisions:expr, |$list:ident, $n:ident| $body:block) => {{
         let collisions: &Collisions = $collisions;
         if collisions.dim() == 2 {
-            { const $n: usize = 4; let $list: &[VertexVertexCollision] = collisions.vv(); $body }
-            { const $n: usize = 6; let $list: &[EdgeVertexCollision] = collisions.ev(); $body }
-            { const $n: usize = 2; let $list: &[PlaneVertexCollision] = collisions.pv(); $body }
+            {
+                const $n: usize = 4;
+                let $list: &[VertexVertexCollision] = collisions.vv();
+                $body
+            }
+            {
+                const $n: usize = 6;
+                let $list: &[EdgeVertexCollision] = collisions.ev();
+                $body
+            }
+            {
+                const $n: usize = 2;
+                let $list: &[PlaneVertexCollision] = collisions.pv();
+                $body
+            }
         } else {
-            { const $n: usize = 6; let $list: &[VertexVertexCollision] = collisions.vv(); $body }
-            { const $n: usize = 9; let $list: &[EdgeVertexCollision] = collisions.ev(); $body }
-            { const $n: usize = 12; let $list: &[EdgeEdgeCollision] = collisions.ee(); $body }
-            { const $n: usize = 12; let $list: &[FaceVertexCollision] = collisions.fv(); $body }
-            { const $n: usize = 3; let $list: &[PlaneVertexCollision] = collisions.pv(); $body }
+            {
+                const $n: usize = 6;
+                let $list: &[VertexVertexCollision] = collisions.vv();
+                $body
+            }
+            {
+                const $n: usize = 9;
+                let $list: &[EdgeVertexCollision] = collisions.ev();
+                $body
+            }
+            {
+                const $n: usize = 12;
+                let $list: &[EdgeEdgeCollision] = collisions.ee();
+                $body
+            }
+            {
+                const $n: usize = 12;
+                let $list: &[FaceVertexCollision] = collisions.fv();
+                $body
+            }
+            {
+                const $n: usize = 3;
+                let $list: &[PlaneVertexCollision] = collisions.pv();
+                $body
+            }
         }
     }};
 }

@@ -3,14 +3,14 @@
 
 use super::samples::{
     SampleRng, Stencil, barrier_distance_samples, cross_squarednorm_sample, edge_edge_mollifier_inputs,
-    edge_edge_samples, edge_pair_stencils, leading_vertices, mollifier_inputs, point_edge_sample,
-    point_edge_stencils, point_line_sample, point_plane_from_normal_inputs, point_plane_sample,
-    point_point_sample, point_triangle_sample, point_triangle_stencils,
+    edge_edge_samples, edge_pair_stencils, leading_vertices, mollifier_inputs, point_edge_sample, point_edge_stencils,
+    point_line_sample, point_plane_from_normal_inputs, point_plane_sample, point_point_sample, point_triangle_sample,
+    point_triangle_stencils,
 };
 use super::{CheckOptions, Report, Sample};
 use crate::barrier::{
-    Barrier, BarrierEnergy, ClampedLogBarrier, ClampedLogSqBarrier, CubicBarrier,
-    NormalizedClampedLogBarrier, TwoStageBarrier,
+    Barrier, BarrierEnergy, ClampedLogBarrier, ClampedLogSqBarrier, CubicBarrier, NormalizedClampedLogBarrier,
+    TwoStageBarrier,
 };
 use crate::distance::{
     EdgeEdgeCrossSquaredNorm, EdgeEdgeDistance, EdgeEdgeDistanceType, LineLineDistance, PointEdgeDistance,
@@ -51,7 +51,14 @@ fn barrier_options<B: Barrier>(barrier: &B, dhat: f64) -> CheckOptions {
 }
 
 /// Add the row of `barrier` with activation distance `dhat`, checked at `samples` distances.
-fn add_barrier<B: Barrier>(report: &mut Report, name: &str, barrier: B, dhat: f64, samples: usize, rng: &mut SampleRng) {
+fn add_barrier<B: Barrier>(
+    report: &mut Report,
+    name: &str,
+    barrier: B,
+    dhat: f64,
+    samples: usize,
+    rng: &mut SampleRng,
+) {
     let options = barrier_options(&barrier, dhat);
     let distances = barrier_distance_samples(dhat, samples, rng);
     report.add_handwritten(name, &BarrierEnergy::new(barrier, dhat), &distances, &options);
@@ -76,29 +83,65 @@ pub fn builtin_report(samples: usize, seed: u64) -> Report {
     let points_3d: Vec<Stencil<6>> = edges_3d.iter().map(leading_vertices).collect();
     report.add_handwritten_at("point-point distance 2D", &PointPointDistance::<2>, &at(&points_2d, point_point_sample));
     report.add_handwritten_at("point-point distance 3D", &PointPointDistance::<3>, &at(&points_3d, point_point_sample));
-    report.add_handwritten_at("point-line distance 2D", &PointLineDistance::<2>, &at(&edges_2d, point_line_sample::<2, 6>));
-    report.add_handwritten_at("point-line distance 3D", &PointLineDistance::<3>, &at(&edges_3d, point_line_sample::<3, 9>));
+    report.add_handwritten_at(
+        "point-line distance 2D",
+        &PointLineDistance::<2>,
+        &at(&edges_2d, point_line_sample::<2, 6>),
+    );
+    report.add_handwritten_at(
+        "point-line distance 3D",
+        &PointLineDistance::<3>,
+        &at(&edges_3d, point_line_sample::<3, 9>),
+    );
     for dtype in POINT_EDGE_TYPES {
         let sample_2d = |s: &Stencil<6>| point_edge_sample::<2, 6>(s, dtype);
         let sample_3d = |s: &Stencil<9>| point_edge_sample::<3, 9>(s, dtype);
-        report.add_handwritten_at(&format!("point-edge distance 2D ({dtype:?})"), &PointEdgeDistance::<2> { dtype }, &at(&edges_2d, sample_2d));
-        report.add_handwritten_at(&format!("point-edge distance 3D ({dtype:?})"), &PointEdgeDistance::<3> { dtype }, &at(&edges_3d, sample_3d));
+        report.add_handwritten_at(
+            &format!("point-edge distance 2D ({dtype:?})"),
+            &PointEdgeDistance::<2> { dtype },
+            &at(&edges_2d, sample_2d),
+        );
+        report.add_handwritten_at(
+            &format!("point-edge distance 3D ({dtype:?})"),
+            &PointEdgeDistance::<3> { dtype },
+            &at(&edges_3d, sample_3d),
+        );
     }
 
     let triangles = point_triangle_stencils(samples, rng);
-    report.add_handwritten_at("point-plane distance (triangle)", &PointPlaneDistance, &at(&triangles, point_plane_sample));
+    report.add_handwritten_at(
+        "point-plane distance (triangle)",
+        &PointPlaneDistance,
+        &at(&triangles, point_plane_sample),
+    );
     report.add_handwritten_each("point-plane distance (normal)", &point_plane_from_normal_inputs(samples, rng));
     for dtype in POINT_TRIANGLE_TYPES {
         let sample = |s: &Stencil<12>| point_triangle_sample(s, dtype);
-        report.add_handwritten_at(&format!("point-triangle distance ({dtype:?})"), &PointTriangleDistance { dtype }, &at(&triangles, sample));
+        report.add_handwritten_at(
+            &format!("point-triangle distance ({dtype:?})"),
+            &PointTriangleDistance { dtype },
+            &at(&triangles, sample),
+        );
     }
 
-    report.add_handwritten_at("line-line distance", &LineLineDistance, &edge_edge_samples(samples, EdgeEdgeDistanceType::EA_EB, rng));
+    report.add_handwritten_at(
+        "line-line distance",
+        &LineLineDistance,
+        &edge_edge_samples(samples, EdgeEdgeDistanceType::EA_EB, rng),
+    );
     for dtype in EDGE_EDGE_TYPES {
-        report.add_handwritten_at(&format!("edge-edge distance ({dtype:?})"), &EdgeEdgeDistance { dtype }, &edge_edge_samples(samples, dtype, rng));
+        report.add_handwritten_at(
+            &format!("edge-edge distance ({dtype:?})"),
+            &EdgeEdgeDistance { dtype },
+            &edge_edge_samples(samples, dtype, rng),
+        );
     }
     let pairs = edge_pair_stencils(samples, rng);
-    report.add_handwritten_at("edge-edge cross squared norm", &EdgeEdgeCrossSquaredNorm, &at(&pairs, cross_squarednorm_sample));
+    report.add_handwritten_at(
+        "edge-edge cross squared norm",
+        &EdgeEdgeCrossSquaredNorm,
+        &at(&pairs, cross_squarednorm_sample),
+    );
     report.add_handwritten_each("edge-edge mollifier", &edge_edge_mollifier_inputs(samples, rng));
     report.add_handwritten_each("mollifier", &mollifier_inputs(samples, rng));
 

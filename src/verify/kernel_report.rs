@@ -122,7 +122,11 @@ impl KernelReport {
 
     /// [`KernelReport::autodiff_only`] at samples with their own options: autodiff vs
     /// central differences where the sample allows.
-    pub fn autodiff_only_at<E: Energy<N> + ?Sized, const N: usize>(name: &str, energy: &E, samples: &[Sample<N>]) -> Self {
+    pub fn autodiff_only_at<E: Energy<N> + ?Sized, const N: usize>(
+        name: &str,
+        energy: &E,
+        samples: &[Sample<N>],
+    ) -> Self {
         let pairs: Vec<(&E, &Sample<N>)> = samples.iter().map(|sample| (energy, sample)).collect();
         Self::autodiff_only_pairs(name, &pairs)
     }

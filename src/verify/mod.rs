@@ -127,9 +127,7 @@ pub fn check_at_with_step<E: Handwritten<N> + ?Sized, const N: usize>(
 ) -> PointCheck {
     let (_, g_ad, h_ad) = autodiff_hessian(energy, x);
     let mut check = check_autodiff_at_with_step(energy, x, options, step);
-    check.gradient_handwritten_vs_autodiff =
-        relative_error(&energy.gradient(x), &g_ad, options.gradient_floor);
-    check.hessian_handwritten_vs_autodiff =
-        relative_error(&energy.hessian(x), &h_ad, options.hessian_floor);
+    check.gradient_handwritten_vs_autodiff = relative_error(&energy.gradient(x), &g_ad, options.gradient_floor);
+    check.hessian_handwritten_vs_autodiff = relative_error(&energy.hessian(x), &h_ad, options.hessian_floor);
     check
 }

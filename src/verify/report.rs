@@ -44,7 +44,11 @@ impl Report {
 
     /// Check a kernel whose parameter each sample sets, one energy per sample, and add its
     /// row (see [`KernelReport::handwritten_each`]).
-    pub fn add_handwritten_each<E: Handwritten<N>, const N: usize>(&mut self, name: &str, samples: &[(E, Sample<N>)]) -> &mut Self {
+    pub fn add_handwritten_each<E: Handwritten<N>, const N: usize>(
+        &mut self,
+        name: &str,
+        samples: &[(E, Sample<N>)],
+    ) -> &mut Self {
         self.rows.push(KernelReport::handwritten_each(name, samples));
         self
     }

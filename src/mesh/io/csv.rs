@@ -18,10 +18,19 @@ fn parse_rows(text: &str) -> Result<(Vec<f64>, usize)> {
             continue;
         }
         if *columns.get_or_insert(row.len()) != row.len() {
-            return Err(parse_error(format!("line {}: {} columns, but the first row has {}", line_index + 1, row.len(), columns.unwrap_or(0))));
+            return Err(parse_error(format!(
+                "line {}: {} columns, but the first row has {}",
+                line_index + 1,
+                row.len(),
+                columns.unwrap_or(0)
+            )));
         }
         for token in row {
-            values.push(token.parse::<f64>().map_err(|_| parse_error(format!("line {}: '{token}' is not a number", line_index + 1)))?);
+            values.push(
+                token
+                    .parse::<f64>()
+                    .map_err(|_| parse_error(format!("line {}: '{token}' is not a number", line_index + 1)))?,
+            );
         }
     }
     Ok((values, columns.unwrap_or(0)))
@@ -41,7 +50,9 @@ pub fn parse_csv_vertices(text: &str, dim: usize) -> Result<Vec<f64>> {
     let mut vertices = Vec::with_capacity(values.len() / columns * dim);
     for (row_index, row) in values.chunks_exact(columns).enumerate() {
         if let Some(extra) = row[dim..].iter().find(|&&x| x != 0.0) {
-            return Err(parse_error(format!("row {row_index} has the value {extra} beyond the first {dim} columns: not a {dim}D mesh")));
+            return Err(parse_error(format!(
+                "row {row_index} has the value {extra} beyond the first {dim} columns: not a {dim}D mesh"
+            )));
         }
         vertices.extend_from_slice(&row[..dim]);
     }
@@ -65,7 +76,9 @@ pub fn parse_csv_edges(text: &str, first_index: usize) -> Result<Vec<[usize; 2]>
             let mut edge = [0; 2];
             for (k, &x) in row.iter().enumerate() {
                 if !(x.fract() == 0.0 && x >= first_index as f64 && x < 1e15) {
-                    return Err(parse_error(format!("row {row_index}: {x} is not an index (integers from {first_index})")));
+                    return Err(parse_error(format!(
+                        "row {row_index}: {x} is not an index (integers from {first_index})"
+                    )));
                 }
                 edge[k] = x as usize - first_index;
             }

@@ -77,7 +77,9 @@ pub(crate) fn push_fan(faces: &mut Vec<[usize; 3]>, polygon: &[usize], where_: i
 pub(crate) fn check_face_indices(faces: &[[usize; 3]], num_vertices: usize) -> Result<()> {
     for (f, face) in faces.iter().enumerate() {
         if let Some(&v) = face.iter().find(|&&v| v >= num_vertices) {
-            return Err(parse_error(format!("triangle {f} refers to vertex {v}, but the file has {num_vertices} vertices")));
+            return Err(parse_error(format!(
+                "triangle {f} refers to vertex {v}, but the file has {num_vertices} vertices"
+            )));
         }
     }
     Ok(())

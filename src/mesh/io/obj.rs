@@ -28,10 +28,14 @@ pub fn parse_obj(text: &str) -> Result<TriangleMesh> {
                 let coordinates: Vec<&str> = tokens.collect();
                 // Extra values (w, or the r g b of some writers) are ignored.
                 if coordinates.len() < 3 {
-                    return Err(parse_error(format!("line {line_number}: a vertex needs 3 coordinates, got {}", coordinates.len())));
+                    return Err(parse_error(format!(
+                        "line {line_number}: a vertex needs 3 coordinates, got {}",
+                        coordinates.len()
+                    )));
                 }
                 for c in &coordinates[..3] {
-                    let x: f64 = c.parse().map_err(|_| parse_error(format!("line {line_number}: '{c}' is not a number")))?;
+                    let x: f64 =
+                        c.parse().map_err(|_| parse_error(format!("line {line_number}: '{c}' is not a number")))?;
                     mesh.vertices.push(x);
                 }
             }
@@ -40,9 +44,11 @@ pub fn parse_obj(text: &str) -> Result<TriangleMesh> {
                 polygon.clear();
                 for corner in tokens {
                     let index_text = corner.split('/').next().unwrap_or("");
-                    let index: i64 = index_text
-                        .parse()
-                        .map_err(|_| parse_error(format!("line {line_number}: face corner '{corner}' does not start with a vertex index")))?;
+                    let index: i64 = index_text.parse().map_err(|_| {
+                        parse_error(format!(
+                            "line {line_number}: face corner '{corner}' does not start with a vertex index"
+                        ))
+                    })?;
                     let resolved = if index > 0 {
                         Some(index as usize - 1)
                     } else if index < 0 {

@@ -111,7 +111,8 @@ fn parse_header(bytes: &[u8]) -> Result<Header> {
                 });
             }
             Some("element") => {
-                let (Some(name), Some(count)) = (tokens.get(1), tokens.get(2).and_then(|c| c.parse::<usize>().ok())) else {
+                let (Some(name), Some(count)) = (tokens.get(1), tokens.get(2).and_then(|c| c.parse::<usize>().ok()))
+                else {
                     return Err(bad("expected 'element <name> <count>'"));
                 };
                 elements.push(Element { name: name.to_string(), count, properties: Vec::new() });
@@ -119,7 +120,11 @@ fn parse_header(bytes: &[u8]) -> Result<Header> {
             Some("property") => {
                 let element = elements.last_mut().ok_or_else(|| bad("a property before any element"))?;
                 let property = if tokens.get(1) == Some(&"list") {
-                    match (tokens.get(2).and_then(|t| ScalarType::parse(t)), tokens.get(3).and_then(|t| ScalarType::parse(t)), tokens.get(4)) {
+                    match (
+                        tokens.get(2).and_then(|t| ScalarType::parse(t)),
+                        tokens.get(3).and_then(|t| ScalarType::parse(t)),
+                        tokens.get(4),
+                    ) {
                         (Some(count), Some(item), Some(name)) => Property::List { name: name.to_string(), count, item },
                         _ => return Err(bad("expected 'property list <count type> <item type> <name>'")),
                     }
@@ -153,7 +158,10 @@ impl Body<'_> {
             return self.read_ascii();
         }
         let size = ty.size();
-        let raw = self.bytes.get(self.position..self.position + size).ok_or_else(|| parse_error("the file ends before its data does (truncated?)"))?;
+        let raw = self
+            .bytes
+            .get(self.position..self.position + size)
+            .ok_or_else(|| parse_error("the file ends before its data does (truncated?)"))?;
         self.position += size;
         let mut buffer = [0u8; 8];
         buffer[..size].copy_from_slice(raw);
@@ -175,7 +183,10 @@ impl Body<'_> {
 
     fn read_ascii(&mut self) -> Result<f64> {
         let rest = &self.bytes[self.position..];
-        let start = rest.iter().position(|b| !b.is_ascii_whitespace()).ok_or_else(|| parse_error("the file ends before its data does (truncated?)"))?;
+        let start = rest
+            .iter()
+            .position(|b| !b.is_ascii_whitespace())
+            .ok_or_else(|| parse_error("the file ends before its data does (truncated?)"))?;
         let length = rest[start..].iter().position(|b| b.is_ascii_whitespace()).unwrap_or(rest.len() - start);
         let token = &rest[start..start + length];
         self.position += start + length;
@@ -233,11 +244,15 @@ pub fn parse_ply(bytes: &[u8]) -> Result<TriangleMesh> {
                 }
             }
             "face" => {
-                let lists: Vec<usize> = (0..element.properties.len()).filter(|&k| matches!(element.properties[k], Property::List { .. })).collect();
+                let lists: Vec<usize> = (0..element.properties.len())
+                    .filter(|&k| matches!(element.properties[k], Property::List { .. }))
+                    .collect();
                 let named = lists.iter().copied().find(|&k| {
                     matches!(&element.properties[k], Property::List { name, .. } if name == "vertex_indices" || name == "vertex_index")
                 });
-                let indices = named.or(if lists.len() == 1 { Some(lists[0]) } else { None }).ok_or_else(|| parse_error("the face element has no list property vertex_indices"))?;
+                let indices = named
+                    .or(if lists.len() == 1 { Some(lists[0]) } else { None })
+                    .ok_or_else(|| parse_error("the face element has no list property vertex_indices"))?;
                 mesh.faces.reserve(reserve);
                 for f in 0..element.count {
                     for (k, property) in element.properties.iter().enumerate() {
@@ -245,7 +260,9 @@ pub fn parse_ply(bytes: &[u8]) -> Result<TriangleMesh> {
                             Property::Scalar { ty, .. } => {
                                 body.read(*ty)?;
                             }
-                            Property::List { name, count, item } if k != indices => skip_list(&mut body, *count, *item, name)?,
+                            Property::List { name, count, item } if k != indices => {
+                                skip_list(&mut body, *count, *item, name)?
+                            }
                             Property::List { count, item, .. } => {
                                 let what = || format!("face {f}");
                                 let length = body.read_index(*count, &what)?;
@@ -285,7 +302,10 @@ pub fn parse_ply(bytes: &[u8]) -> Result<TriangleMesh> {
 fn skip_list(body: &mut Body<'_>, count: ScalarType, item: ScalarType, name: &str) -> Result<()> {
     let length = body.read_index(count, &|| format!("the length of list '{name}'"))?;
     if body.format != Format::Ascii {
-        let size = length.checked_mul(item.size()).filter(|&s| s <= body.remaining()).ok_or_else(|| parse_error("the file ends before its data does (truncated?)"))?;
+        let size = length
+            .checked_mul(item.size())
+            .filter(|&s| s <= body.remaining())
+            .ok_or_else(|| parse_error("the file ends before its data does (truncated?)"))?;
         body.position += size;
         return Ok(());
     }

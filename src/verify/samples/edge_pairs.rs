@@ -1,6 +1,6 @@
 use nalgebra::{SVector, Vector3};
 
-use super::{CheckOptions, SampleRng, Sample, Stencil, cycle, cycle_until, flatten, vertex, with_stable_type};
+use super::{CheckOptions, Sample, SampleRng, Stencil, cycle, cycle_until, flatten, vertex, with_stable_type};
 use crate::distance::{EDGE_EDGE_PARALLEL_THRESHOLD, EdgeEdgeDistanceType, edge_edge_distance_type};
 
 /// How an edge pair `(ea0, ea1, eb0, eb1)` is placed. Angles are drawn from $10^{-9}$ to
@@ -130,7 +130,11 @@ pub fn edge_pair_sin_squared(x: &SVector<f64, 12>) -> f64 {
 /// error of about eps r (r / l)^2, which the floor keeps below 1e-8.
 fn edge_pair_handwritten(stencil: &Stencil<12>) -> CheckOptions {
     let lever = edge_pair_lever(&stencil.x);
-    CheckOptions { gradient_floor: 1e-6 * stencil.scale * lever * lever, hessian_floor: 1e-10, ..CheckOptions::default() }
+    CheckOptions {
+        gradient_floor: 1e-6 * stencil.scale * lever * lever,
+        hessian_floor: 1e-10,
+        ..CheckOptions::default()
+    }
 }
 
 /// Central-difference options of an edge-pair kernel varying over the length `feature` (an
@@ -143,7 +147,11 @@ fn edge_pair_finite_difference(stencil: &Stencil<12>, feature: f64) -> Option<Ch
     }
     // Derivatives grow like the lever scale / feature: the step shrinks with its square.
     let step = (1e-6 * scale).min(1e-4 * feature * (feature / scale).min(1.0));
-    Some(CheckOptions { gradient_floor: 1e-3 * scale, hessian_floor: 1e-6, relative_step: step / stencil.x.amax().max(1.0) })
+    Some(CheckOptions {
+        gradient_floor: 1e-3 * scale,
+        hessian_floor: 1e-6,
+        relative_step: step / stencil.x.amax().max(1.0),
+    })
 }
 
 /// The length over which the distance of type `dtype` varies: the shorter edge, and for

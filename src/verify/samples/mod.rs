@@ -23,13 +23,12 @@ mod sample_rng;
 
 pub use barrier_distances::barrier_distance_samples;
 pub use edge_pairs::{
-    EdgePairCase, cross_squarednorm_sample, edge_edge_sample, edge_edge_samples, edge_pair_distance_type, edge_pair_lever,
-    edge_pair_sin_squared, edge_pair_stencil, edge_pair_stencils, line_line_sample,
+    EdgePairCase, cross_squarednorm_sample, edge_edge_sample, edge_edge_samples, edge_pair_distance_type,
+    edge_pair_lever, edge_pair_sin_squared, edge_pair_stencil, edge_pair_stencils, line_line_sample,
 };
 pub use mollifier_inputs::{
     EdgeEdgeMollifierCase, MollifierCase, edge_edge_mollifier_input, edge_edge_mollifier_inputs,
-    edge_edge_mollifier_sample, edge_edge_mollifier_threshold_for, mollifier_input, mollifier_inputs,
-    mollifier_sample,
+    edge_edge_mollifier_sample, edge_edge_mollifier_threshold_for, mollifier_input, mollifier_inputs, mollifier_sample,
 };
 pub use point_edge_stencils::{
     PointEdgeCase, edge_length, leading_vertices, point_edge_sample, point_edge_stencil, point_edge_stencils,
@@ -37,8 +36,7 @@ pub use point_edge_stencils::{
 };
 pub use point_triangle_stencils::{
     PointPlaneCase, PointTriangleCase, point_plane_from_normal_input, point_plane_from_normal_inputs,
-    point_plane_sample, point_triangle_sample, point_triangle_stencil, point_triangle_stencils,
-    triangle_feature,
+    point_plane_sample, point_triangle_sample, point_triangle_stencil, point_triangle_stencils, triangle_feature,
 };
 pub use sample_rng::SampleRng;
 
@@ -87,10 +85,13 @@ impl<const N: usize> Sample<N> {
 
 /// `count` stencils cycling through every scale of [`SCALES`] (fastest) and every case, so
 /// that `3 * cases.len()` of them cover every pair.
-fn cycle<C: Copy, T>(cases: &[C], count: usize, rng: &mut SampleRng, generate: impl Fn(C, f64, &mut SampleRng) -> T) -> Vec<T> {
-    (0..count)
-        .map(|i| generate(cases[(i / SCALES.len()) % cases.len()], SCALES[i % SCALES.len()], rng))
-        .collect()
+fn cycle<C: Copy, T>(
+    cases: &[C],
+    count: usize,
+    rng: &mut SampleRng,
+    generate: impl Fn(C, f64, &mut SampleRng) -> T,
+) -> Vec<T> {
+    (0..count).map(|i| generate(cases[(i / SCALES.len()) % cases.len()], SCALES[i % SCALES.len()], rng)).collect()
 }
 
 /// [`cycle`] for a generator that may decline a (case, scale) slot with `None`: the cycle

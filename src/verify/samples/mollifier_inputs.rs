@@ -1,6 +1,6 @@
 use nalgebra::{SVector, Vector3};
 
-use super::{CheckOptions, EdgePairCase, SampleRng, Sample, Stencil, cycle_until, edge_pair_stencil, vertex};
+use super::{CheckOptions, EdgePairCase, Sample, SampleRng, Stencil, cycle_until, edge_pair_stencil, vertex};
 use crate::distance::{EdgeEdgeMollifier, Mollifier, edge_edge_cross_squarednorm, edge_edge_mollifier_threshold};
 
 /// Where the argument $x$ of the scalar mollifier lies against its threshold $\epsilon_x$
@@ -81,7 +81,11 @@ impl EdgeEdgeMollifierCase {
 
 /// The threshold $\epsilon_x$ for the edge pair `stencil` chosen as `case` says (the rest
 /// threshold when the cross norm is 0); 0 when an edge has zero length.
-pub fn edge_edge_mollifier_threshold_for(stencil: &Stencil<12>, case: EdgeEdgeMollifierCase, rng: &mut SampleRng) -> f64 {
+pub fn edge_edge_mollifier_threshold_for(
+    stencil: &Stencil<12>,
+    case: EdgeEdgeMollifierCase,
+    rng: &mut SampleRng,
+) -> f64 {
     let [ea0, ea1, eb0, eb1]: [Vector3<f64>; 4] = std::array::from_fn(|i| vertex(&stencil.x, i));
     let x = edge_edge_cross_squarednorm(&ea0, &ea1, &eb0, &eb1);
     match case {
@@ -143,7 +147,10 @@ pub fn edge_edge_mollifier_inputs(count: usize, rng: &mut SampleRng) -> Vec<(Edg
     let (pairs, thresholds) = (EdgePairCase::ALL.len(), EdgeEdgeMollifierCase::ALL.len());
     // 7 and 4 are coprime: the k-th pair of cases meets both lists in turn, so short lists
     // already vary both.
-    let cases: Vec<_> =
-        (0..pairs * thresholds).map(|k| (EdgePairCase::ALL[k % pairs], EdgeEdgeMollifierCase::ALL[k % thresholds])).collect();
-    cycle_until(&cases, count, rng, |(pair_case, case), scale, rng| edge_edge_mollifier_input(pair_case, case, scale, rng))
+    let cases: Vec<_> = (0..pairs * thresholds)
+        .map(|k| (EdgePairCase::ALL[k % pairs], EdgeEdgeMollifierCase::ALL[k % thresholds]))
+        .collect();
+    cycle_until(&cases, count, rng, |(pair_case, case), scale, rng| {
+        edge_edge_mollifier_input(pair_case, case, scale, rng)
+    })
 }

@@ -1,6 +1,6 @@
 use nalgebra::SVector;
 
-use super::{SampleRng, Sample, Stencil, cycle, flatten, point_distance_sample, vertex, with_stable_type};
+use super::{Sample, SampleRng, Stencil, cycle, flatten, point_distance_sample, vertex, with_stable_type};
 use crate::distance::{PointEdgeDistanceType, point_edge_distance_type};
 
 /// How a point-edge stencil `(p, e0, e1)` is placed.
@@ -46,7 +46,11 @@ impl PointEdgeCase {
 /// A point-edge stencil `(p, e0, e1)` in `DIM` dimensions (`N = 3 DIM`), placed as `case`
 /// says, coordinates of size `scale`. Its first two vertices make a point-point stencil
 /// ([`leading_vertices`]) with the points nearly coincident in the near-vertex cases.
-pub fn point_edge_stencil<const DIM: usize, const N: usize>(case: PointEdgeCase, scale: f64, rng: &mut SampleRng) -> Stencil<N> {
+pub fn point_edge_stencil<const DIM: usize, const N: usize>(
+    case: PointEdgeCase,
+    scale: f64,
+    rng: &mut SampleRng,
+) -> Stencil<N> {
     let (p, e0, e1, direction) = (rng.vector::<DIM>(), rng.vector::<DIM>(), rng.vector::<DIM>(), rng.vector::<DIM>());
     let offset = rng.log_uniform(-9.0, -2.0);
     let lambda = rng.unit();
@@ -96,7 +100,10 @@ pub fn point_line_sample<const DIM: usize, const N: usize>(stencil: &Stencil<N>)
 /// How the point-edge distance of type `dtype` is checked at a point-edge stencil: as
 /// [`point_line_sample`], and for `AUTO` central differences only where the type does not
 /// change within the step (the distance is only $C^1$ across types).
-pub fn point_edge_sample<const DIM: usize, const N: usize>(stencil: &Stencil<N>, dtype: PointEdgeDistanceType) -> Sample<N> {
+pub fn point_edge_sample<const DIM: usize, const N: usize>(
+    stencil: &Stencil<N>,
+    dtype: PointEdgeDistanceType,
+) -> Sample<N> {
     let sample = point_line_sample::<DIM, N>(stencil);
     if dtype != PointEdgeDistanceType::AUTO {
         return sample;

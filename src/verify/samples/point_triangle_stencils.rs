@@ -1,6 +1,6 @@
 use nalgebra::{SVector, Vector3};
 
-use super::{SampleRng, Sample, Stencil, cycle, flatten, point_distance_sample, vertex, with_stable_type};
+use super::{Sample, SampleRng, Stencil, cycle, flatten, point_distance_sample, vertex, with_stable_type};
 use crate::distance::{PointPlaneDistanceFromNormal, PointTriangleDistanceType, point_triangle_distance_type};
 
 /// How a point-triangle stencil `(p, t0, t1, t2)` is placed. "Near" means within
@@ -112,7 +112,9 @@ pub fn point_triangle_sample(stencil: &Stencil<12>, dtype: PointTriangleDistance
     if dtype != PointTriangleDistanceType::AUTO {
         return sample;
     }
-    with_stable_type(sample, |y| point_triangle_distance_type(&vertex(y, 0), &vertex(y, 1), &vertex(y, 2), &vertex(y, 3)))
+    with_stable_type(sample, |y| {
+        point_triangle_distance_type(&vertex(y, 0), &vertex(y, 1), &vertex(y, 2), &vertex(y, 3))
+    })
 }
 
 /// How a point is placed against a fixed plane.
@@ -132,7 +134,11 @@ impl PointPlaneCase {
 /// A point `p` (the 3 unknowns) of size `scale` and a plane through an origin of that size
 /// with a normal of length up to $\sqrt 3$, placed as `case` says; the point-plane distance
 /// of the normal form is checked with central differences everywhere (it is a quadratic).
-pub fn point_plane_from_normal_input(case: PointPlaneCase, scale: f64, rng: &mut SampleRng) -> (PointPlaneDistanceFromNormal, Sample<3>) {
+pub fn point_plane_from_normal_input(
+    case: PointPlaneCase,
+    scale: f64,
+    rng: &mut SampleRng,
+) -> (PointPlaneDistanceFromNormal, Sample<3>) {
     let [p, origin, normal] = std::array::from_fn(|_| rng.vector::<3>());
     let offset = rng.log_uniform(-9.0, -2.0);
     let p = match case {
@@ -148,6 +154,9 @@ pub fn point_plane_from_normal_input(case: PointPlaneCase, scale: f64, rng: &mut
 }
 
 /// `count` point-plane inputs cycling through every [`PointPlaneCase`] and scale.
-pub fn point_plane_from_normal_inputs(count: usize, rng: &mut SampleRng) -> Vec<(PointPlaneDistanceFromNormal, Sample<3>)> {
+pub fn point_plane_from_normal_inputs(
+    count: usize,
+    rng: &mut SampleRng,
+) -> Vec<(PointPlaneDistanceFromNormal, Sample<3>)> {
     cycle(&PointPlaneCase::ALL, count, rng, point_plane_from_normal_input)
 }
