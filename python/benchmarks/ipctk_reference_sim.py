@@ -221,8 +221,7 @@ class ReferenceSimulator:
         # P = mu (F - F^-T) + lam ln J F^-T; dPsi/dx_a = V_e P B_a.
         p = mu * (f - f_inv_t) + (lam * log_j)[:, None, None] * f_inv_t
         g_elem = self.volumes[:, None, None] * np.einsum("eij,eaj->eai", p, self.shape_grads)
-        grad = np.zeros_like(x)
-        np.add.at(grad, self.tets, g_elem)
+        grad = np.bincount(self.elem_dofs.ravel(), weights=g_elem.ravel(), minlength=x.size).reshape(-1, 3)
         if not hessian:
             return float(self.volumes @ psi), grad, None
         # d2psi/dF_ij dF_kl = mu d_ik d_jl + (mu - lam ln J) Finv_jk Finv_li + lam Finv_ji Finv_lk.

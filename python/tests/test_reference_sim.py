@@ -98,3 +98,15 @@ def test_ground_friction_slows_a_sliding_cube():
     assert speeds[0.0] == pytest.approx(1.0, abs=1e-6)  # no friction: no horizontal force
     # Coulomb: deceleration about mu g = 4.9 m/s^2, so about 0.245 m/s lost in 0.05 s.
     assert 0.6 < speeds[0.5] < 0.9
+
+
+def test_fixed_vertices_stay_and_the_rest_hangs():
+    vertices, tets = cube_mesh(2, SIZE)
+    top = np.flatnonzero(vertices[:, 1] == vertices[:, 1].max())
+    sim = ReferenceSimulator(vertices, tets, dt=0.01, fixed_vertices=top)
+    for _ in range(3):
+        assert sim.step()["converged"]
+    np.testing.assert_array_equal(sim.x[top], vertices[top])
+    np.testing.assert_array_equal(sim.v[top], 0.0)
+    bottom = vertices[:, 1] == vertices[:, 1].min()
+    assert np.all(sim.x[bottom, 1] < vertices[bottom, 1])  # the free part sags under gravity
