@@ -45,6 +45,15 @@ pub enum Error {
         /// The number of vertices, one past the largest valid index.
         len: usize,
     },
+    /// An iterative solve (a simulation step's Newton method or line search) stopped without
+    /// converging; whatever state it started from is kept unchanged.
+    #[error("{what} did not converge: {reason}")]
+    NotConverged {
+        /// What was being solved (e.g. "step 12").
+        what: String,
+        /// Why it stopped, with the numbers that tell.
+        reason: String,
+    },
     /// A mesh file could not be read: it is missing, truncated or malformed.
     #[error("{path}: {reason}")]
     MeshFile {
@@ -72,5 +81,14 @@ pub fn check_positive(name: &str, value: f64) -> Result<()> {
         Ok(())
     } else {
         Err(Error::OutOfRange { name: name.to_owned(), reason: format!("must be positive and finite, got {value}") })
+    }
+}
+
+/// Fails with [`Error::OutOfRange`] unless `value` is finite and at least 0.
+pub fn check_nonnegative(name: &str, value: f64) -> Result<()> {
+    if value >= 0.0 && value.is_finite() {
+        Ok(())
+    } else {
+        Err(Error::OutOfRange { name: name.to_owned(), reason: format!("must be finite and >= 0, got {value}") })
     }
 }

@@ -15,6 +15,7 @@ mod mesh;
 mod potentials;
 mod scalar;
 mod sim;
+mod simulator;
 mod stiffness;
 mod verify;
 mod vertex_repulsion;

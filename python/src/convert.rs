@@ -4,9 +4,13 @@ use numpy::{AllowTypeChange, PyArray1, PyArrayLikeDyn, PyArrayMethods, PyUntyped
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-/// A core error as a Python `ValueError` carrying its message.
+/// A core error as a Python exception carrying its message: `RuntimeError` for a solve that
+/// did not converge, `ValueError` for bad input.
 pub fn to_py_err(error: diffipc::Error) -> PyErr {
-    PyValueError::new_err(error.to_string())
+    match error {
+        diffipc::Error::NotConverged { .. } => pyo3::exceptions::PyRuntimeError::new_err(error.to_string()),
+        _ => PyValueError::new_err(error.to_string()),
+    }
 }
 
 /// Extension to turn core results into Python results with `?`.

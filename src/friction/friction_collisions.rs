@@ -17,7 +17,7 @@ use crate::collisions::{
     VertexVertexCollision,
 };
 use crate::distance::edge_edge_cross_squarednorm;
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, check_nonnegative};
 use crate::mesh::{CollisionMesh, point};
 use crate::potentials::BarrierPotential;
 
@@ -403,14 +403,6 @@ impl FrictionCollisions {
             });
         }
         Ok(())
-    }
-}
-
-pub(super) fn check_nonnegative(name: &str, value: f64) -> Result<()> {
-    if value >= 0.0 && value.is_finite() {
-        Ok(())
-    } else {
-        Err(Error::OutOfRange { name: name.to_owned(), reason: format!("must be finite and >= 0, got {value}") })
     }
 }
 

@@ -18,7 +18,7 @@ use num_dual::DualSVec64;
 use super::edge_edge_closest_point::{edge_edge_closest_point, edge_edge_closest_point_jacobian};
 use super::edge_edge_tangent_basis::{edge_edge_tangent_basis, edge_edge_tangent_basis_jacobian};
 use super::friction_collision::{FrictionCollision, FrictionCollisionEnergy, FrictionCollisionKind};
-use super::friction_collisions::{FrictionCollisions, check_nonnegative};
+use super::friction_collisions::FrictionCollisions;
 use super::friction_potential::FrictionPotential;
 use super::point_edge_closest_point::{point_edge_closest_point, point_edge_closest_point_jacobian};
 use super::point_edge_tangent_basis::{
@@ -38,7 +38,7 @@ use crate::distance::{
     PointEdgeDistanceType, PointTriangleDistanceType, point_edge_distance, point_edge_distance_gradient,
     point_triangle_distance, point_triangle_distance_gradient,
 };
-use crate::error::{Result, check_positive};
+use crate::error::{Result, check_nonnegative, check_positive};
 use crate::linalg::PSDProjectionMethod;
 use crate::mesh::CollisionMesh;
 use crate::potentials::BarrierPotential;

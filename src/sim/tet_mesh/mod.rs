@@ -2,6 +2,7 @@
 //! deformation gradients, the boundary surface, generators and Gmsh files.
 
 mod boundary_surface;
+mod combine;
 mod deformation_gradient;
 mod generate;
 pub mod msh;
