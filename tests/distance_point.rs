@@ -131,6 +131,22 @@ fn point_triangle_distance_type_on_an_obtuse_triangle() {
 }
 
 #[test]
+fn a_point_in_the_triangles_plane_just_beyond_a_vertex_is_closest_to_that_vertex() {
+    // From a cube stack in a simulation: the corner of the upper cube lies in the plane of a
+    // side face of the lower one, 5 mm beyond its top vertex t2. Rounding put (p - t2)·(t1 - t2)
+    // at +1.6e-34 (not <= 0) and p's parameter along edge t1 t2 exactly at 1, so every vertex and
+    // edge test failed and the type used to fall through to P_T (distance 0: a CCD reporting an
+    // impact at t = 0 between bodies 5 mm apart). IPC Toolkit 1.6.1 answers P_T2.
+    let p = v3(-0.050000000000000065, 0.41520000000000024, -0.04999999999999996);
+    let t0 = v3(-0.050000000000000065, 0.31020000000000025, -0.04999999999999996);
+    let t1 = v3(-0.05000000000000003, 0.41020000000000023, 0.05000000000000004);
+    let t2 = v3(-0.05000000000000007, 0.41020000000000023, -0.04999999999999996);
+    assert_eq!(point_triangle_distance_type(&p, &t0, &t1, &t2), T::P_T2);
+    let d = point_triangle_distance(&p, &t0, &t1, &t2, T::AUTO);
+    assert!((d - 2.5e-5).abs() < 1e-15, "{d}");
+}
+
+#[test]
 fn collinear_triangle_falls_back_to_its_closest_edge() {
     let (t0, t1, t2) = (v3(0.0, 0.0, 0.0), v3(1.0, 0.0, 0.0), v3(2.0, 0.0, 0.0));
     assert!(is_triangle_degenerate(&t0, &t1, &t2));

@@ -56,7 +56,10 @@ pub fn is_triangle_degenerate(t0: &Vector3<f64>, t1: &Vector3<f64>, t2: &Vector3
 /// Vertex `t_i` is closest when $(p - t_i) \cdot (t_j - t_i) \le 0$ for both other vertices
 /// $t_j$; the interior of edge `(t_i, t_j)` when the projection of `p` onto the triangle's
 /// plane lies outside that edge's line and its parameter along the edge is in $(0, 1)$; the
-/// interior of the triangle otherwise. Decided on the real parts, so it is the same for
+/// interior of the triangle when the projection is inside all three edges' lines; otherwise
+/// (a point on a boundary between regions, where rounding failed every test above, such as a
+/// point in the triangle's plane just beyond a vertex) the closest of the edges' features.
+/// Decided on the real parts, so it is the same for
 /// `f64` and dual inputs. A degenerate triangle ([`is_triangle_degenerate`]) has no
 /// interior: the type is that of the closest of the point-edge distances to its three edges
 /// (the first on ties), as a vertex or an edge type.
@@ -79,6 +82,7 @@ pub fn point_triangle_distance_type<D: Scalar>(
             return VERTEX_TYPES[i];
         }
     }
+    let mut inside = true;
     for i in 0..3 {
         let (ti, tj) = (t[i], t[(i + 1) % 3]);
         let (e, r) = (tj - ti, p - ti);
@@ -89,8 +93,16 @@ pub fn point_triangle_distance_type<D: Scalar>(
         if outside && projection > 0.0 && projection < e.norm_squared() {
             return EDGE_TYPES[i];
         }
+        inside &= !outside;
     }
-    PointTriangleDistanceType::P_T
+    if inside {
+        PointTriangleDistanceType::P_T
+    } else {
+        // Outside the triangle but on the boundary between Voronoi regions, where rounding
+        // failed every vertex and edge test (a point in the triangle's plane exactly beyond
+        // a vertex, say): the closest boundary feature decides.
+        closest_edge_type(&p, &t)
+    }
 }
 
 /// The type of the closest of the point-edge distances from `p` to the triangle's edges.

@@ -346,9 +346,17 @@ impl Simulator {
                     converged = true;
                     break;
                 }
-                let (next, halvings) = self.line_search(&problem, &at, &direction).map_err(|reason| {
-                    Error::NotConverged { what: what(), reason: reason.unwrap_or_else(|e| e.to_string()) }
-                })?;
+                // The Newton decrement -g·Δx is the decrease the quadratic model promises; below
+                // the rounding of E no step can show progress: converged.
+                let decrement = -gradient.iter().zip(&direction).map(|(g, d)| g * d).sum::<f64>();
+                if decrement <= ROUND_OFF_DECREMENT * problem.value(&at)?.abs() {
+                    converged = true;
+                    break;
+                }
+                let (next, halvings) = match self.line_search(&problem, &at, &direction)? {
+                    LineSearch::Moved(next, halvings) => (next, halvings),
+                    LineSearch::Failed(reason) => return Err(Error::NotConverged { what: what(), reason }),
+                };
                 at = next;
                 diagnostics.newton_iterations += 1;
                 diagnostics.line_search_steps += halvings;
@@ -425,18 +433,12 @@ impl Simulator {
     }
 
     /// Backtracking from the largest collision-free fraction of `direction`: halves until the
-    /// energy does not increase. Returns the new iterate and the number of halvings, or why it
-    /// failed (`Ok(reason)` for a line-search failure, `Err` for an error underneath).
-    fn line_search(
-        &self,
-        problem: &IncrementalPotential,
-        at: &Iterate,
-        direction: &[f64],
-    ) -> std::result::Result<(Iterate, usize), std::result::Result<String, Error>> {
+    /// energy does not increase.
+    fn line_search(&self, problem: &IncrementalPotential, at: &Iterate, direction: &[f64]) -> Result<LineSearch> {
         let o = &self.options;
-        let energy = problem.value(at).map_err(Err)?;
+        let energy = problem.value(at)?;
         let end: Vec<f64> = at.x.iter().zip(direction).map(|(x, d)| x + d).collect();
-        let collision_end = self.collision_mesh.vertices(&end).map_err(Err)?;
+        let collision_end = self.collision_mesh.vertices(&end)?;
         let ccd = compute_collision_free_stepsize_assuming_intersection_free(
             &self.collision_mesh,
             &at.collision_x,
@@ -444,24 +446,36 @@ impl Simulator {
             o.broad_phase,
             o.dmin,
             &TightInclusionCcd::default(),
-        )
-        .map_err(Err)?;
+        )?;
         let mut alpha = ccd.min(plane_step_bound(&self.collision_mesh, &at.collision_x, &collision_end, o.dmin));
         for halvings in 0..=o.max_line_search_steps {
             if alpha > 0.0 {
                 let trial: Vec<f64> = at.x.iter().zip(direction).map(|(x, d)| x + alpha * d).collect();
-                let next = problem.iterate(trial).map_err(Err)?;
-                if problem.value(&next).map_err(Err)? <= energy {
-                    return Ok((next, halvings));
+                let next = problem.iterate(trial)?;
+                if problem.value(&next)? <= energy {
+                    return Ok(LineSearch::Moved(next, halvings));
                 }
             }
             alpha *= 0.5;
         }
-        Err(Ok(format!(
-            "the line search found no decrease of the energy ({energy}) in {} halvings from the collision-free step {ccd}",
+        Ok(LineSearch::Failed(format!(
+            "the line search found no decrease of the energy ({energy}) in {} halvings from the collision-free \
+             step {ccd}",
             o.max_line_search_steps
         )))
     }
+}
+
+/// The Newton decrement, relative to the energy, below which an iterate counts as converged:
+/// far below any physical change, just above the rounding of sums of many terms.
+const ROUND_OFF_DECREMENT: f64 = 1e-10;
+
+/// How a line search ended.
+enum LineSearch {
+    /// At the new iterate, after this many halvings.
+    Moved(Iterate, usize),
+    /// No decrease though the model promises one.
+    Failed(String),
 }
 
 /// Replaces the rows and columns of fixed dofs by those of the identity, so their Newton
