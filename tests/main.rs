@@ -18,3 +18,4 @@ mod sim;
 mod stiffness;
 mod verify;
 mod vertex_repulsion;
+mod voxelize;

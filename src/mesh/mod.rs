@@ -22,6 +22,7 @@ pub use collision_mesh::CollisionMesh;
 pub use edges::edges;
 pub use io::{TriangleMesh, read_mesh};
 pub use plane::Plane;
+pub(crate) use points::check_indices;
 pub use points::{check_dim, check_positions, point};
 pub use tetrahedra_boundary_faces::tetrahedra_boundary_faces;
 pub use world_bbox_diagonal_length::world_bbox_diagonal_length;

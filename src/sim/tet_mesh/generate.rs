@@ -6,7 +6,7 @@ use super::TetMesh;
 
 /// The largest number of tetrahedra a generator builds (a guard against a typo asking for
 /// terabytes).
-const MAX_ELEMENTS: usize = 1 << 28;
+pub(super) const MAX_ELEMENTS: usize = 1 << 28;
 
 /// The 3! axis orders of the Kuhn (Freudenthal) subdivision: tetrahedron `p` walks from the
 /// cell's corner (0,0,0) to (1,1,1) along axes `p[0]`, `p[1]`, `p[2]`. The first three are even
@@ -78,20 +78,29 @@ fn grid(resolution: [usize; 3], extents: [f64; 3], origin: [f64; 3]) -> Result<T
     for k in 0..nz {
         for j in 0..ny {
             for i in 0..nx {
-                for (p, order) in AXIS_ORDERS.iter().enumerate() {
-                    let mut corner = [i, j, k];
-                    let mut tet = [index(i, j, k); 4];
-                    for (step, &axis) in order.iter().enumerate() {
-                        corner[axis] += 1;
-                        tet[step + 1] = index(corner[0], corner[1], corner[2]);
-                    }
-                    if p >= 3 {
-                        tet.swap(1, 2);
-                    }
-                    tetrahedra.push(tet);
-                }
+                tetrahedra.extend(kuhn_tetrahedra([i, j, k], |[a, b, c]| index(a, b, c)));
             }
         }
     }
     TetMesh::new(vertices, tetrahedra)
+}
+
+/// The 6 positively oriented tetrahedra of the grid cell whose lowest corner is `cell`, by the
+/// Kuhn (Freudenthal) subdivision; `index` numbers the grid vertex at integer coordinates
+/// `[i, j, k]`. Every cell split this way shares its diagonal direction with its neighbours,
+/// so any set of cells meshes conformingly.
+pub(super) fn kuhn_tetrahedra(cell: [usize; 3], index: impl Fn([usize; 3]) -> usize) -> [[usize; 4]; 6] {
+    std::array::from_fn(|p| {
+        let mut corner = cell;
+        let mut tet = [index(cell); 4];
+        for (step, &axis) in AXIS_ORDERS[p].iter().enumerate() {
+            corner[axis] += 1;
+            tet[step + 1] = index(corner);
+        }
+        // The odd permutations walk the cell with negative orientation.
+        if p >= 3 {
+            tet.swap(1, 2);
+        }
+        tet
+    })
 }

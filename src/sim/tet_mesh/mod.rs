@@ -1,10 +1,12 @@
 //! Tetrahedral meshes: validated rest geometry (shape matrices, volumes, lumped masses),
-//! deformation gradients, the boundary surface, generators and Gmsh files.
+//! deformation gradients, the boundary surface, generators (boxes, and the voxelized inside
+//! of a triangle surface) and Gmsh files.
 
 mod boundary_surface;
 mod deformation_gradient;
 mod generate;
 pub mod msh;
+mod voxelize;
 
 pub use boundary_surface::BoundarySurface;
 pub use deformation_gradient::{deformation_gradient, deformation_gradient_jacobian, shape_gradients};
