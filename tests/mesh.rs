@@ -155,6 +155,51 @@ fn an_obj_written_from_the_cube_reads_back_equal() {
     assert_eq!(read.unwrap(), cube);
 }
 
+#[test]
+fn written_ply_and_obj_files_read_back_bit_for_bit() {
+    let bunny = io::read_ply(data("bunny.ply")).unwrap();
+    // Extreme magnitudes and negative zero must survive the ASCII forms too.
+    let mut extreme = bunny.clone();
+    extreme.vertices[..6].copy_from_slice(&[1e-300, -2.5e300, -0.0, std::f64::consts::PI, 1.0 / 3.0, 5e-324]);
+    for mesh in [&bunny, &extreme] {
+        for binary in [true, false] {
+            assert_eq!(&io::parse_ply(&io::format_ply(mesh, binary).unwrap()).unwrap(), mesh);
+        }
+        assert_eq!(&io::parse_obj(&io::format_obj(mesh).unwrap()).unwrap(), mesh);
+        let bits = |m: &TriangleMesh| m.vertices.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&io::parse_obj(&io::format_obj(mesh).unwrap()).unwrap()), bits(mesh));
+    }
+    let directory = std::env::temp_dir();
+    for (name, binary) in [("binary.ply", Some(true)), ("ascii.PLY", Some(false)), ("surface.obj", None)] {
+        let path = directory.join(format!("diffipc-write-{}-{name}", std::process::id()));
+        match binary {
+            Some(binary) => io::write_ply(&path, &bunny, binary).unwrap(),
+            None => io::write_obj(&path, &bunny).unwrap(),
+        }
+        let read = io::read_mesh(&path);
+        let via_extension = io::write_mesh(&path, &bunny).and_then(|()| io::read_mesh(&path));
+        std::fs::remove_file(&path).ok();
+        assert_eq!(read.unwrap(), bunny, "{name}");
+        assert_eq!(via_extension.unwrap(), bunny, "{name} by extension");
+    }
+}
+
+#[test]
+fn writing_a_malformed_surface_or_to_a_bad_path_is_an_error() {
+    let cube = io::read_ply(data("cube.ply")).unwrap();
+    let mut nan = cube.clone();
+    nan.vertices[4] = f64::NAN;
+    assert!(matches!(io::format_ply(&nan, true), Err(Error::NotFinite { index: 4, .. })));
+    let mut past = cube.clone();
+    past.faces[2][0] = 8;
+    assert!(matches!(io::format_obj(&past), Err(Error::IndexOutOfRange { index: 2, value: 8, .. })));
+    let mut ragged = cube.clone();
+    ragged.vertices.pop();
+    assert!(matches!(io::format_ply(&ragged, false), Err(Error::Shape { .. })));
+    assert_mesh_file_error(io::write_mesh(std::env::temp_dir().join("diffipc-cube.stl"), &cube), "unknown mesh format");
+    assert_mesh_file_error(io::write_ply("/nonexistent-directory/cube.ply", &cube, true), "cannot write");
+}
+
 fn assert_mesh_file_error<T: std::fmt::Debug>(result: diffipc::Result<T>, needle: &str) {
     match result {
         Err(Error::MeshFile { reason, .. }) => assert!(reason.contains(needle), "'{reason}' should mention '{needle}'"),

@@ -1,8 +1,10 @@
-//! Reading meshes: PLY (ASCII and binary, both byte orders), OBJ, and CSV arrays.
+//! Reading meshes: PLY (ASCII and binary, both byte orders), OBJ, and CSV arrays; writing
+//! triangle surfaces as PLY (ASCII or binary little-endian) and OBJ.
 
 mod csv;
 mod obj;
 mod ply;
+mod write;
 
 use std::path::Path;
 
@@ -11,6 +13,7 @@ use crate::error::{Error, Result};
 pub use csv::{parse_csv_edges, parse_csv_vertices, read_csv_edges, read_csv_vertices};
 pub use obj::{parse_obj, read_obj};
 pub use ply::{parse_ply, read_ply};
+pub use write::{format_obj, format_ply, write_mesh, write_obj, write_ply};
 
 /// A triangle surface as read from a file: 3D positions, flat row-major, and faces
 /// (polygons triangulated by a fan from their first corner), every index in range.
