@@ -968,6 +968,17 @@ def project_to_psd(A: ArrayLike, method: PSDProjectionMethod = ...) -> NDArray[n
     """The symmetric matrix `A` projected onto the positive semi-definite cone (only its lower
     triangle is read): eigenvalues clamped to 0 (CLAMP) or replaced by |lambda| (ABS)."""
 
+def write_surface(
+    path: str | os.PathLike[str],
+    vertices: ArrayLike,
+    faces: ArrayLike,
+    binary: bool = True,
+) -> None:
+    """Writes the triangle surface `vertices` (V, 3), `faces` (F, 3) to `path`: PLY (binary
+    little-endian, or ASCII with `binary=False`) for a `.ply` suffix, OBJ for `.obj`; positions
+    are written exactly. ValueError on malformed arrays or another suffix, OSError when the file
+    cannot be written."""
+
 def read_mesh(path: str | os.PathLike[str]) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
     """Reads a triangle mesh from a PLY (ASCII or binary, either byte order) or OBJ file:
     returns (vertices |V| x 3, faces |F| x 3)."""
@@ -1159,6 +1170,13 @@ class TetrahedralMesh:
         
         Static methods in Python are similar to those found in Java or C++.
         For a more advanced concept, see the classmethod builtin."""
+    @staticmethod
+    def from_surface(vertices: ArrayLike, faces: ArrayLike, resolution: int) -> TetrahedralMesh:
+        """The inside of a closed (or nearly closed) triangle surface, `vertices` (V, 3) and
+        outward `faces` (F, 3), as a voxel mesh: `resolution` cubic cells along the longest side
+        of the bounding box, the cells whose centres have generalized winding number > 1/2 kept
+        (largest face-connected set, closed 2-manifold boundary), 6 tetrahedra each. ValueError
+        on malformed arrays, resolution < 1, or when no cell centre is inside."""
     @staticmethod
     def from_msh(*args: Any, **kwargs: Any) -> Any:
         """staticmethod(function) -> method

@@ -297,6 +297,35 @@ pub fn read_mesh<'py>(
     Ok((positions_to_numpy(py, &mesh.vertices, 3)?, indices_to_numpy(py, &mesh.faces)?))
 }
 
+/// Writes the triangle surface `vertices` (V, 3), `faces` (F, 3) to `path`, as PLY (binary
+/// little-endian, or ASCII with `binary=False`) for a `.ply` suffix and as OBJ for `.obj`
+/// (case-insensitive); positions are written exactly, so `read_mesh` gives them back bit for
+/// bit. ValueError on malformed arrays or another suffix, OSError when the file cannot be
+/// written.
+#[pyfunction]
+#[pyo3(signature = (path, vertices, faces, binary = true))]
+pub fn write_surface(
+    py: Python<'_>,
+    path: std::path::PathBuf,
+    vertices: &Bound<'_, PyAny>,
+    faces: &Bound<'_, PyAny>,
+    binary: bool,
+) -> PyResult<()> {
+    let (vertices, _) = positions("vertices", vertices, &[3])?;
+    let faces = indices::<3>("faces", faces)?;
+    let mesh = core::TriangleMesh { vertices, faces };
+    let suffix = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let bytes = match suffix.as_deref() {
+        Some("ply") => py.detach(|| core::io::format_ply(&mesh, binary)).py()?,
+        Some("obj") => py.detach(|| core::io::format_obj(&mesh)).py()?.into_bytes(),
+        _ => {
+            return Err(PyValueError::new_err(format!("path: expected a .ply or .obj suffix, got {}", path.display())));
+        }
+    };
+    std::fs::write(&path, bytes)
+        .map_err(|e| pyo3::exceptions::PyOSError::new_err(format!("path: {}: {e}", path.display())))
+}
+
 /// A subdivided icosahedron on a sphere: (vertices |V| x 3, faces |F| x 3); 5 subdivisions
 /// give 10,242 vertices, 6 give 40,962.
 #[pyfunction]
@@ -336,6 +365,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(edges, m)?)?;
     m.add_function(wrap_pyfunction!(world_bbox_diagonal_length, m)?)?;
     m.add_function(wrap_pyfunction!(read_mesh, m)?)?;
+    m.add_function(wrap_pyfunction!(write_surface, m)?)?;
     m.add_function(wrap_pyfunction!(icosphere, m)?)?;
     m.add_function(wrap_pyfunction!(torus, m)?)?;
     Ok(())

@@ -126,6 +126,29 @@ impl TetrahedralMesh {
         Ok(Self::from_core(py.detach(|| TetMesh::beam(length_cells, cross_cells, length, thickness)).py()?))
     }
 
+    /// The inside of a closed (or nearly closed) triangle surface, `vertices` (V, 3) and
+    /// outward `faces` (F, 3), as a voxel mesh: a regular grid of cubes with `resolution` cells
+    /// along the longest side of the surface's bounding box, the cells whose centres have
+    /// generalized winding number $w = \frac{1}{4\pi}\sum_f \Omega_f > 1/2$ kept (solid
+    /// angles by Van Oosterom-Strackee; robust to small holes), only the largest
+    /// face-connected set of them, cells added where two would touch along an edge or at a
+    /// corner only (a closed 2-manifold boundary), each cell split into 6 tetrahedra as in
+    /// `create_cube`. ValueError on malformed arrays, resolution < 1, or when no cell centre is
+    /// inside (inward faces, an open or too thin surface).
+    #[staticmethod]
+    fn from_surface(
+        py: Python<'_>,
+        vertices: &Bound<'_, PyAny>,
+        faces: &Bound<'_, PyAny>,
+        resolution: i64,
+    ) -> PyResult<Self> {
+        let (vertices, _) = positions("vertices", vertices, &[3])?;
+        let faces = indices::<3>("faces", faces)?;
+        let resolution = usize::try_from(resolution)
+            .map_err(|_| PyValueError::new_err(format!("resolution: must be at least 1, got {resolution}")))?;
+        Ok(Self::from_core(py.detach(|| TetMesh::from_surface(&vertices, &faces, resolution)).py()?))
+    }
+
     /// Reads a Gmsh `.msh` file (ASCII 2.2 or 4.1; the tetrahedra of every volume entity).
     #[staticmethod]
     fn from_msh(py: Python<'_>, path: PathBuf) -> PyResult<Self> {

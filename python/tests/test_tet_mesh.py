@@ -1,5 +1,7 @@
 """diffipc.mesh.TetrahedralMesh and diffipc.material: geometry, files and derivatives."""
 
+import pathlib
+
 import meshio
 import numpy as np
 import pytest
@@ -270,3 +272,86 @@ def test_bad_materials_and_inputs_raise():
     # The invertible models are finite there.
     assert np.isfinite(StableNeoHookean().energy(mesh, inverted))
     assert np.isfinite(FixedCorotated().gradient(mesh, inverted)).all()
+
+
+# ---------------------------------------------------------------- voxelized surfaces
+
+MESHES = pathlib.Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "meshes"
+
+
+def enclosed_volume(vertices, faces):
+    """Divergence theorem: V = sum_f f0 . (f1 x f2) / 6 over an outward closed surface."""
+    a, b, c = (vertices[faces[:, k]] for k in range(3))
+    return np.einsum("ij,ij->", a, np.cross(b, c)) / 6.0
+
+
+def test_the_bunny_voxelizes_to_a_sound_mesh_of_its_volume():
+    vertices, faces = diffipc.read_mesh(MESHES / "bunny.ply")
+    mesh = diffipc.mesh.from_surface(vertices, faces, 12)
+    assert isinstance(mesh, TetrahedralMesh)
+    assert mesh.tetrahedra.shape == (mesh.num_elements, 4) and mesh.num_elements % 6 == 0
+    assert mesh.vertices.shape == (mesh.num_vertices, 3)
+    assert (mesh.rest_volumes > 0).all()
+    assert mesh.total_rest_volume == pytest.approx(enclosed_volume(vertices, faces), rel=0.15)
+    # Every vertex used, all inside the bunny's box up to one cell.
+    assert np.array_equal(np.unique(mesh.tetrahedra), np.arange(mesh.num_vertices))
+    h = (vertices.max(0) - vertices.min(0)).max() / 12
+    assert (mesh.vertices >= vertices.min(0) - h).all() and (mesh.vertices <= vertices.max(0) + h).all()
+    # A closed boundary: every undirected edge in exactly two boundary faces.
+    f = mesh.boundary_faces
+    edges = np.sort(np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]]), axis=1)
+    _, counts = np.unique(edges, axis=0, return_counts=True)
+    assert (counts == 2).all()
+    same = TetrahedralMesh.from_surface(vertices.astype(np.float32).astype(np.float64), faces.astype(np.int32), 12)
+    assert same.num_elements == mesh.num_elements
+
+
+def test_the_unit_cube_voxelizes_to_every_cell():
+    vertices, faces = diffipc.read_mesh(MESHES / "cube.ply")
+    mesh = TetrahedralMesh.from_surface(vertices, faces, 4)
+    assert (mesh.num_vertices, mesh.num_elements) == (125, 6 * 64)
+    assert mesh.total_rest_volume == pytest.approx(1.0, abs=1e-12)
+
+
+def test_malformed_surfaces_raise_naming_the_argument():
+    vertices, faces = diffipc.read_mesh(MESHES / "cube.ply")
+    nan = vertices.copy()
+    nan[2, 1] = np.nan
+    cases = [
+        ((vertices[:, :2], faces, 4), "vertices"),
+        ((nan, faces, 4), "vertices"),
+        ((vertices, faces[:, :2], 4), "faces"),
+        ((vertices, faces + 1, 4), "faces"),
+        ((vertices, -faces, 4), "faces"),
+        ((vertices, faces, 0), "resolution"),
+        ((vertices, faces, -3), "resolution"),
+        ((vertices, faces[:, ::-1], 4), "inward"),
+        ((vertices, faces[:0], 4), "faces"),
+    ]
+    for args, needle in cases:
+        with pytest.raises(ValueError, match=needle):
+            TetrahedralMesh.from_surface(*args)
+
+
+@pytest.mark.parametrize("name,binary", [("s.ply", True), ("s.ply", False), ("s.OBJ", True)])
+def test_write_surface_round_trips_through_diffipc_and_meshio(tmp_path, name, binary):
+    vertices, faces = diffipc.read_mesh(MESHES / "bunny.ply")
+    path = tmp_path / name
+    diffipc.mesh.write_surface(path, vertices, faces, binary=binary)
+    read_vertices, read_faces = diffipc.read_mesh(path)
+    assert np.array_equal(read_vertices, vertices) and np.array_equal(read_faces, faces)
+    other = meshio.read(path, file_format="obj" if name.endswith("OBJ") else None)
+    assert np.array_equal(other.points, vertices)
+    assert np.array_equal(other.cells_dict["triangle"], faces)
+
+
+def test_write_surface_rejects_bad_input(tmp_path):
+    vertices, faces = diffipc.read_mesh(MESHES / "cube.ply")
+    with pytest.raises(ValueError, match="path"):
+        diffipc.mesh.write_surface(tmp_path / "s.stl", vertices, faces)
+    with pytest.raises(ValueError, match="faces"):
+        diffipc.mesh.write_surface(tmp_path / "s.ply", vertices, faces + 1)
+    with pytest.raises(ValueError, match="vertices"):
+        diffipc.mesh.write_surface(tmp_path / "s.obj", np.full((8, 3), np.inf), faces)
+    with pytest.raises(OSError):
+        diffipc.mesh.write_surface(tmp_path / "missing" / "s.ply", vertices, faces)
