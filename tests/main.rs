@@ -19,3 +19,4 @@ mod simulator;
 mod stiffness;
 mod verify;
 mod vertex_repulsion;
+mod voxelize;
