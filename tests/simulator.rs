@@ -252,3 +252,16 @@ fn bad_input_is_refused_before_any_step() {
     assert!(sim.positions().iter().all(|p| p.is_finite()));
     assert_eq!(sim.rollout(1).unwrap().positions.len(), 2);
 }
+
+#[test]
+fn the_bunny_dropped_on_the_ground_lands_without_penetrating() {
+    let path = format!("{}/../shared/data/meshes/bunny.ply", env!("CARGO_MANIFEST_DIR"));
+    let bunny = diffipc::mesh::read_mesh(path).unwrap();
+    let mesh = TetMesh::from_surface(&bunny.vertices, &bunny.faces, 8).unwrap();
+    let ground = mesh.rest_positions().chunks_exact(3).map(|p| p[1]).fold(f64::INFINITY, f64::min) - 0.005;
+    let options = SolverOptions { friction_mu: 0.3, ..SolverOptions::default() };
+    let mut sim = Simulator::new(mesh, neo_hookean(1e5), 1000.0, options).unwrap().with_ground(ground).unwrap();
+    let trajectory = sim.rollout(12).unwrap();
+    assert_never_penetrates(&sim, &trajectory, ground, 0.0);
+    assert!(trajectory.diagnostics.last().unwrap().num_collisions > 0, "the bunny never reached the ground");
+}
