@@ -60,10 +60,31 @@ pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 /// Fails with [`Error::NotFinite`] naming `name` at the first NaN or infinite entry.
 pub fn check_finite(name: &str, values: &[f64]) -> Result<()> {
+    if all_finite(values) {
+        return Ok(());
+    }
     match values.iter().position(|v| !v.is_finite()) {
         None => Ok(()),
         Some(index) => Err(Error::NotFinite { name: name.to_owned(), index, value: values[index] }),
     }
+}
+
+/// Whether every entry is finite, branch-free so that it vectorises: `v * 0` is 0 for
+/// finite `v` and NaN for infinities and NaNs, and a sum of zeros stays 0 while one NaN makes
+/// it NaN. Eight independent sums let the compiler keep them in vector registers (float
+/// addition is not reassociated for it). A validation of every vertex on every potential
+/// call then costs far less than the potential itself.
+#[inline]
+pub fn all_finite(values: &[f64]) -> bool {
+    let mut sums = [0.0f64; 8];
+    let mut chunks = values.chunks_exact(8);
+    for chunk in &mut chunks {
+        for (s, v) in sums.iter_mut().zip(chunk) {
+            *s += v * 0.0;
+        }
+    }
+    let tail = chunks.remainder().iter().fold(0.0, |s, v| s + v * 0.0);
+    sums.iter().sum::<f64>() + tail == 0.0
 }
 
 /// Fails with [`Error::OutOfRange`] unless `value` is finite and strictly positive.

@@ -35,12 +35,15 @@ macro_rules! dispatch {
 }
 
 impl Barrier for BarrierKind {
+    #[inline]
     fn value<D: Scalar>(&self, d: D, dhat: f64) -> D {
         dispatch!(self, value(d, dhat))
     }
+    #[inline]
     fn first_derivative(&self, d: f64, dhat: f64) -> f64 {
         dispatch!(self, first_derivative(d, dhat))
     }
+    #[inline]
     fn second_derivative(&self, d: f64, dhat: f64) -> f64 {
         dispatch!(self, second_derivative(d, dhat))
     }

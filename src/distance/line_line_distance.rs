@@ -46,6 +46,38 @@ pub fn line_line_distance_gradient(
     eb0: &Vector3<f64>,
     eb1: &Vector3<f64>,
 ) -> SVector<f64, 12> {
+    let [w, _, u, v] = point_plane_stencil(ea0, ea1, eb0, eb1);
+    let n = u.cross(&v);
+    let m = n.dot(&n);
+    if m == 0.0 {
+        // Parallel lines: the point-line fallback, through the general map.
+        return mapped_point_plane_gradient(ea0, ea1, eb0, eb1);
+    }
+    // The point-plane gradient blocks in the difference coordinates (w, u, v) (see
+    // `add_point_plane_gradient`; t0 = 0 carries no gradient), pulled back through
+    // w = ea0 - eb0, u = ea1 - ea0, v = eb1 - eb0. Each entry is the same one or two
+    // roundings as `A^T g` computed through `MAP`, so the result is identical to it.
+    let s = n.dot(&w);
+    let (c_s, c_m) = (2.0 * s / m, s * s / (m * m));
+    let g_w = c_s * n;
+    let g_u = c_s * v.cross(&w) - 2.0 * c_m * v.cross(&n);
+    let g_v = c_s * w.cross(&u) - 2.0 * c_m * n.cross(&u);
+    let mut g = SVector::<f64, 12>::zeros();
+    g.fixed_rows_mut::<3>(0).copy_from(&(g_w - g_u));
+    g.fixed_rows_mut::<3>(3).copy_from(&g_u);
+    g.fixed_rows_mut::<3>(6).copy_from(&(-g_w - g_v));
+    g.fixed_rows_mut::<3>(9).copy_from(&g_v);
+    g
+}
+
+/// $A^T g$ with $g$ the point-plane gradient at (w, 0, u, v): the general path, for the
+/// parallel fallback.
+fn mapped_point_plane_gradient(
+    ea0: &Vector3<f64>,
+    ea1: &Vector3<f64>,
+    eb0: &Vector3<f64>,
+    eb1: &Vector3<f64>,
+) -> SVector<f64, 12> {
     let [p, t0, t1, t2] = point_plane_stencil(ea0, ea1, eb0, eb1);
     let mut g_plane = SVector::<f64, 12>::zeros();
     add_point_plane_gradient(&mut g_plane, &p, &t0, &t1, &t2, [0, 1, 2, 3]);

@@ -8,7 +8,7 @@ use super::friction_collisions::FrictionCollisions;
 use crate::error::{Result, check_positive};
 use crate::linalg::{PSDProjectionMethod, project_to_psd};
 use crate::mesh::CollisionMesh;
-use crate::potentials::assembly::{HessianAssembly, HessianPattern, add_local_gradients, sum_local_values};
+use crate::potentials::assembly::{GradientSum, HessianAssembly, HessianPattern, ValueSum};
 use crate::scalar::{Derivatives, Handwritten, autodiff_gradient, autodiff_hessian};
 
 /// The friction potential $D(v) = \sum_k w_k \lambda_k\, \mu f_0(\lVert T_k^T \Gamma_k v
@@ -102,13 +102,11 @@ impl FrictionPotential {
     /// friction collisions were built for).
     pub fn value(&self, collisions: &FrictionCollisions, mesh: &CollisionMesh, velocities: &[f64]) -> Result<f64> {
         self.check(collisions, mesh, velocities)?;
-        let mut total = 0.0;
+        let mut sum = ValueSum::new();
         for_each_list!(collisions, |list, N| {
-            total += sum_local_values::<N, _>(list, velocities, |c, v| {
-                crate::scalar::Energy::<N>::value(&self.collision_energy(c), v)
-            });
+            sum.add::<N, _>(list, velocities, |c, v| crate::scalar::Energy::<N>::value(&self.collision_energy(c), v));
         });
-        Ok(total)
+        Ok(sum.total())
     }
 
     /// $\nabla_v D$: dense, [`CollisionMesh::ndof`] long.
@@ -120,9 +118,11 @@ impl FrictionPotential {
     ) -> Result<Vec<f64>> {
         self.check(collisions, mesh, velocities)?;
         let mut gradient = vec![0.0; velocities.len()];
+        let mut sum = GradientSum::new();
         for_each_list!(collisions, |list, N| {
-            add_local_gradients::<N, _>(list, velocities, |c, v| self.local_gradient::<N>(c, v), &mut gradient);
+            sum.add::<N, _>(list, velocities, |c, v| self.local_gradient::<N>(c, v));
         });
+        sum.add_to(&mut gradient);
         Ok(gradient)
     }
 

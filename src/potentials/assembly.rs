@@ -59,6 +59,144 @@ pub fn add_local_gradients<const N: usize, S: Stencil>(
     }
 }
 
+/// Stencils per job of [`ValueSum`] and [`GradientSum`]: ~50-200 ns kernels make a job of
+/// 25-100 us, long against scheduling, short enough for two threads to share a few thousand
+/// stencils evenly.
+const JOB: usize = 512;
+
+/// A sum of local values over several stencil lists (of different sizes `N`) computed in
+/// one parallel region: every list is cut into jobs of [`JOB`] stencils and all jobs of all
+/// lists are shared by the threads at once, so one fork-join serves the whole collision
+/// set (rather than one per list, each of which wakes the pool and waits for it), and short
+/// lists are spread as well as long ones. Jobs are summed in list order, so the total does
+/// not depend on how the work was split.
+pub struct ValueSum<'a> {
+    jobs: Vec<Box<dyn Fn() -> f64 + Sync + 'a>>,
+    stencils: usize,
+}
+
+impl<'a> ValueSum<'a> {
+    /// No lists yet.
+    pub fn new() -> Self {
+        Self { jobs: Vec::new(), stencils: 0 }
+    }
+
+    /// Adds $\sum_k$ `local(stencil_k, x_k)` over `stencils` (positions gathered from the
+    /// flat row-major `vertices`).
+    pub fn add<const N: usize, S: Stencil + Sync>(
+        &mut self,
+        stencils: &'a [S],
+        vertices: &'a [f64],
+        local: impl Fn(&S, &SVector<f64, N>) -> f64 + Sync + Copy + 'a,
+    ) {
+        self.stencils += stencils.len();
+        for chunk in stencils.chunks(JOB) {
+            self.jobs.push(Box::new(move || chunk.iter().map(|s| local(s, &s.gather::<N>(vertices))).sum::<f64>()));
+        }
+    }
+
+    /// The total, on the calling thread for fewer than [`SEQUENTIAL_BELOW`] stencils.
+    pub fn total(self) -> f64 {
+        if self.stencils < SEQUENTIAL_BELOW {
+            return self.jobs.iter().map(|job| job()).sum();
+        }
+        let mut sums = Vec::new();
+        self.jobs.par_iter().with_max_len(1).map(|job| job()).collect_into_vec(&mut sums);
+        sums.iter().sum()
+    }
+}
+
+impl Default for ValueSum<'_> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// One job of a [`GradientSum`]: its stencils' local gradients, then their scatter.
+trait GradientJob: Sync {
+    /// The local gradients, concatenated.
+    fn compute(&self) -> Vec<f64>;
+    /// Adds `locals` (from [`GradientJob::compute`]) at the stencils' vertices.
+    fn scatter(&self, locals: &[f64], gradient: &mut [f64]);
+}
+
+struct GradientChunk<'a, const N: usize, S, F> {
+    stencils: &'a [S],
+    vertices: &'a [f64],
+    local: F,
+}
+
+impl<const N: usize, S, F> GradientJob for GradientChunk<'_, N, S, F>
+where
+    S: Stencil + Sync,
+    F: Fn(&S, &SVector<f64, N>) -> SVector<f64, N> + Sync,
+{
+    fn compute(&self) -> Vec<f64> {
+        let mut locals = Vec::with_capacity(self.stencils.len() * N);
+        for s in self.stencils {
+            locals.extend_from_slice((self.local)(s, &s.gather::<N>(self.vertices)).as_slice());
+        }
+        locals
+    }
+
+    fn scatter(&self, locals: &[f64], gradient: &mut [f64]) {
+        for (s, g) in self.stencils.iter().zip(locals.chunks_exact(N)) {
+            scatter_add(s.vertex_ids(), &SVector::<f64, N>::from_column_slice(g), gradient);
+        }
+    }
+}
+
+/// A dense gradient summed from local gradients over several stencil lists in one parallel
+/// region (as [`ValueSum`]): the jobs' local gradients are computed in parallel, then
+/// scattered on the calling thread in list order, so the result is the same however the
+/// work was split (and the same as adding each local gradient in turn).
+pub struct GradientSum<'a> {
+    jobs: Vec<Box<dyn GradientJob + 'a>>,
+    stencils: usize,
+}
+
+impl<'a> GradientSum<'a> {
+    /// No lists yet.
+    pub fn new() -> Self {
+        Self { jobs: Vec::new(), stencils: 0 }
+    }
+
+    /// Adds every `local(stencil_k, x_k)` (a gradient over the stencil, positions gathered
+    /// from the flat row-major `vertices`).
+    pub fn add<const N: usize, S: Stencil + Sync>(
+        &mut self,
+        stencils: &'a [S],
+        vertices: &'a [f64],
+        local: impl Fn(&S, &SVector<f64, N>) -> SVector<f64, N> + Sync + Copy + 'a,
+    ) {
+        self.stencils += stencils.len();
+        for chunk in stencils.chunks(JOB) {
+            self.jobs.push(Box::new(GradientChunk::<N, S, _> { stencils: chunk, vertices, local }));
+        }
+    }
+
+    /// Adds the sum into the dense `gradient` (flat row-major, like the vertices).
+    pub fn add_to(self, gradient: &mut [f64]) {
+        if self.stencils < SEQUENTIAL_BELOW {
+            for job in &self.jobs {
+                job.scatter(&job.compute(), gradient);
+            }
+            return;
+        }
+        let mut locals = Vec::new();
+        self.jobs.par_iter().with_max_len(1).map(|job| job.compute()).collect_into_vec(&mut locals);
+        for (job, locals) in self.jobs.iter().zip(&locals) {
+            job.scatter(locals, gradient);
+        }
+    }
+}
+
+impl Default for GradientSum<'_> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
 /// The sparsity pattern of a sum of local Hessians over stencils of mesh vertices: vertex
 /// `a` couples to vertex `b` when some stencil holds both, which fills a `dim x dim` block.
 ///

@@ -3,7 +3,7 @@
 use faer::sparse::SparseColMat;
 use nalgebra::{SMatrix, SVector};
 
-use super::assembly::{HessianAssembly, HessianPattern, add_local_gradients, sum_local_values};
+use super::assembly::{GradientSum, HessianAssembly, HessianPattern, ValueSum};
 use crate::collisions::{
     CollisionStencil, Collisions, EdgeEdgeCollision, EdgeVertexCollision, FaceVertexCollision, PlaneVertexCollision,
     Stencil, VertexVertexCollision,
@@ -103,11 +103,11 @@ fn check_ndof(collisions: &Collisions, vertices: &[f64]) -> Result<usize> {
 /// (flat row-major positions of the mesh the set was built for; validate them first).
 pub fn collision_set_value<P: LocalPotential>(potential: &P, collisions: &Collisions, vertices: &[f64]) -> Result<f64> {
     check_ndof(collisions, vertices)?;
-    let mut total = 0.0;
+    let mut sum = ValueSum::new();
     for_each_list!(collisions, |list, N| {
-        total += sum_local_values::<N, _>(list, vertices, |c, x| potential.local_value(c, x));
+        sum.add::<N, _>(list, vertices, |c, x| potential.local_value(c, x));
     });
-    Ok(total)
+    Ok(sum.total())
 }
 
 /// The gradient of [`collision_set_value`]: a dense vector as long as `vertices`.
@@ -118,9 +118,11 @@ pub fn collision_set_gradient<P: LocalPotential>(
 ) -> Result<Vec<f64>> {
     let ndof = check_ndof(collisions, vertices)?;
     let mut gradient = vec![0.0; ndof];
+    let mut sum = GradientSum::new();
     for_each_list!(collisions, |list, N| {
-        add_local_gradients::<N, _>(list, vertices, |c, x| potential.local_gradient(c, x), &mut gradient);
+        sum.add::<N, _>(list, vertices, |c, x| potential.local_gradient(c, x));
     });
+    sum.add_to(&mut gradient);
     Ok(gradient)
 }
 
