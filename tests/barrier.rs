@@ -167,3 +167,22 @@ fn barrier_energy_exposes_the_barrier_derivatives() {
     assert!(check.gradient_handwritten_vs_autodiff < 1e-12, "{check:?}");
     assert!(check.hessian_handwritten_vs_autodiff < 1e-12, "{check:?}");
 }
+
+/// The fused value and first derivative (one logarithm) are exactly the separate ones,
+/// also at and beyond the ends of (0, dhat).
+#[test]
+fn value_and_first_derivative_equal_the_separate_calls() {
+    fn check<B: Barrier>(b: &B) {
+        for d in [-1e-3, 0.0, 1e-12, 1e-9, 3e-5, 7e-4, 1e-3, 1.5e-3, DHAT * 0.999_999, DHAT, 3e-3, f64::NAN] {
+            let (value, first) = b.value_and_first_derivative(d, DHAT);
+            let expected = (b.value(d, DHAT), b.first_derivative(d, DHAT));
+            assert_eq!(value.to_bits(), expected.0.to_bits(), "value at d = {d}");
+            assert_eq!(first.to_bits(), expected.1.to_bits(), "first derivative at d = {d}");
+        }
+    }
+    check(&ClampedLogBarrier);
+    check(&NormalizedClampedLogBarrier);
+    check(&ClampedLogSqBarrier);
+    check(&CubicBarrier);
+    check(&TwoStageBarrier);
+}

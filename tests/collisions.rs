@@ -468,3 +468,33 @@ fn improved_two_dimensional_star_counts_the_shared_vertex_once() {
         assert!((c.vv()[0].weight - vv).abs() < 1e-15 && (c.ev()[0].weight - ev).abs() < 1e-15);
     }
 }
+
+/// The edge-edge mollifier and its gradient in one evaluation are exactly the separate ones,
+/// below the threshold (nearly parallel edges) and beyond it (crossing edges).
+#[test]
+fn edge_edge_mollifier_with_gradient_equals_the_separate_calls() {
+    use diffipc::collisions::{CollisionStencil, EdgeEdgeCollision};
+    use diffipc::distance::EdgeEdgeDistanceType;
+    use nalgebra::SVector;
+    let collision = EdgeEdgeCollision {
+        edge0_id: 0,
+        edge1_id: 1,
+        vertex_ids: [0, 1, 2, 3],
+        eps_x: 1e-3,
+        dtype: EdgeEdgeDistanceType::EA_EB,
+        weight: 1.0,
+    };
+    let nearly_parallel = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.1, 1e-3, 0.01, 1.2, 1e-3, 0.0101];
+    let crossing = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.5, -0.5, 0.01, 0.5, 0.5, 0.01];
+    for x in [nearly_parallel, crossing] {
+        let x = SVector::<f64, 12>::from_column_slice(&x);
+        let (m, gradient) = collision.mollifier_with_gradient(&x);
+        assert_eq!(m.to_bits(), collision.mollifier(&x).to_bits());
+        match gradient {
+            Some(g) => assert_eq!(g, collision.mollifier_gradient(&x)),
+            None => assert_eq!(collision.mollifier_gradient(&x), SVector::<f64, 12>::zeros()),
+        }
+    }
+    let near = SVector::<f64, 12>::from_column_slice(&nearly_parallel);
+    assert!(collision.mollifier_with_gradient(&near).1.is_some(), "the nearly parallel pair is below eps_x");
+}

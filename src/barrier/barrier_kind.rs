@@ -47,6 +47,10 @@ impl Barrier for BarrierKind {
     fn second_derivative(&self, d: f64, dhat: f64) -> f64 {
         dispatch!(self, second_derivative(d, dhat))
     }
+    #[inline]
+    fn value_and_first_derivative(&self, d: f64, dhat: f64) -> (f64, f64) {
+        dispatch!(self, value_and_first_derivative(d, dhat))
+    }
     fn units(&self, dhat: f64) -> f64 {
         dispatch!(self, units(dhat))
     }

@@ -28,6 +28,19 @@ impl Barrier for ClampedLogBarrier {
         barrier_second_derivative(d, dhat)
     }
 
+    /// One logarithm for both, each formula as in `value` and `barrier_first_derivative`.
+    fn value_and_first_derivative(&self, d: f64, dhat: f64) -> (f64, f64) {
+        if d <= 0.0 {
+            return (f64::INFINITY, 0.0);
+        }
+        if d >= dhat {
+            return (0.0, 0.0);
+        }
+        let log = log_ratio(d, dhat);
+        let d_minus_dhat = d - dhat;
+        (-(d_minus_dhat * d_minus_dhat) * log, (dhat - d) * (2.0 * log + (d - dhat) / d))
+    }
+
     fn units(&self, dhat: f64) -> f64 {
         dhat * dhat
     }

@@ -58,6 +58,11 @@ pub trait Barrier: Send + Sync {
     fn first_derivative(&self, d: f64, dhat: f64) -> f64;
     /// $\partial^2 b / \partial d^2$.
     fn second_derivative(&self, d: f64, dhat: f64) -> f64;
+    /// $b$ and $\partial b / \partial d$ together, as [`Barrier::value`] and
+    /// [`Barrier::first_derivative`] give them (barriers override it to share a logarithm).
+    fn value_and_first_derivative(&self, d: f64, dhat: f64) -> (f64, f64) {
+        (self.value(d, dhat), self.first_derivative(d, dhat))
+    }
     /// The units of the barrier's value as a function of `dhat` (IPC Toolkit's `Barrier.units`),
     /// used to make the barrier stiffness independent of the scale of `dhat`.
     fn units(&self, dhat: f64) -> f64;

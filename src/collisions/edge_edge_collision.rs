@@ -5,8 +5,9 @@ use nalgebra::{SMatrix, SVector};
 
 use super::{CollisionStencil, Stencil};
 use crate::distance::{
-    EdgeEdgeDistanceType, edge_edge_distance, edge_edge_distance_gradient, edge_edge_distance_hessian,
-    edge_edge_mollifier, edge_edge_mollifier_gradient, edge_edge_mollifier_hessian,
+    EdgeEdgeDistanceType, edge_edge_cross_squarednorm, edge_edge_cross_squarednorm_gradient, edge_edge_distance,
+    edge_edge_distance_gradient, edge_edge_distance_hessian, edge_edge_mollifier, edge_edge_mollifier_gradient,
+    edge_edge_mollifier_hessian, mollifier, mollifier_derivative,
 };
 use crate::scalar::Scalar;
 
@@ -74,5 +75,16 @@ impl CollisionStencil<12> for EdgeEdgeCollision {
     fn mollifier_hessian(&self, x: &SVector<f64, 12>) -> SMatrix<f64, 12, 12> {
         let [a0, a1, b0, b1] = split(x);
         edge_edge_mollifier_hessian(&a0, &a1, &b0, &b1, self.eps_x)
+    }
+    /// The cross product's squared norm once for both; as [`edge_edge_mollifier`] and
+    /// [`edge_edge_mollifier_gradient`] (the same roundings).
+    fn mollifier_with_gradient(&self, x: &SVector<f64, 12>) -> (f64, Option<SVector<f64, 12>>) {
+        let [a0, a1, b0, b1] = split(x);
+        let c = edge_edge_cross_squarednorm(&a0, &a1, &b0, &b1);
+        if c >= self.eps_x {
+            return (1.0, None);
+        }
+        let gradient = mollifier_derivative(c, self.eps_x) * edge_edge_cross_squarednorm_gradient(&a0, &a1, &b0, &b1);
+        (mollifier(c, self.eps_x), Some(gradient))
     }
 }

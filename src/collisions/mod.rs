@@ -116,4 +116,10 @@ pub trait CollisionStencil<const N: usize>: Stencil {
     fn mollifier_hessian(&self, _x: &SVector<f64, N>) -> SMatrix<f64, N, N> {
         SMatrix::zeros()
     }
+    /// $m(x)$ and $\nabla m(x)$ in one evaluation of what they share, the gradient `None`
+    /// where it is zero (beyond the mollifier's threshold, or not mollified), so callers
+    /// can skip a product with a zero vector.
+    fn mollifier_with_gradient(&self, x: &SVector<f64, N>) -> (f64, Option<SVector<f64, N>>) {
+        if self.is_mollified() { (self.mollifier(x), Some(self.mollifier_gradient(x))) } else { (1.0, None) }
+    }
 }

@@ -178,15 +178,20 @@ impl<const N: usize, C: CollisionStencil<N>> Handwritten<N> for BarrierCollision
             return SVector::zeros();
         }
         let scale = self.collision.weight() * self.stiffness;
-        let b1 = self.barrier.first_derivative(d, self.activation);
-        let grad_d = self.collision.distance_gradient(x);
         if !self.collision.is_mollified() {
-            return (scale * b1) * grad_d;
+            let b1 = self.barrier.first_derivative(d, self.activation);
+            return (scale * b1) * self.collision.distance_gradient(x);
         }
         // Product rule on m(x) b(s(x)): m b' ∇s + b ∇m.
-        let b = self.barrier.value(d, self.activation);
-        let m = self.collision.mollifier(x);
-        (scale * m * b1) * grad_d + (scale * b) * self.collision.mollifier_gradient(x)
+        let (b, b1) = self.barrier.value_and_first_derivative(d, self.activation);
+        let (m, grad_m) = self.collision.mollifier_with_gradient(x);
+        let barrier_part = (scale * m * b1) * self.collision.distance_gradient(x);
+        match grad_m {
+            Some(grad_m) => barrier_part + (scale * b) * grad_m,
+            // ∇m = 0: the term is zero, unless b is infinite (then it is NaN, as computed).
+            None if (scale * b).is_finite() => barrier_part,
+            None => barrier_part + (scale * b) * SVector::<f64, N>::zeros(),
+        }
     }
 
     fn hessian(&self, x: &SVector<f64, N>) -> SMatrix<f64, N, N> {
