@@ -41,6 +41,34 @@ fn symmetric_eigen(m: usize, b: &[f64]) -> Option<(Vec<f64>, Vec<f64>)> {
     Some((eigen.eigenvalues.as_slice().to_vec(), eigen.eigenvectors.as_slice().to_vec()))
 }
 
+/// The shift, relative to the trace, of the positive-definiteness test.
+const PD_SHIFT: f64 = 1e-13;
+
+/// Whether the symmetric `m x m` matrix `b + shift I` (`b` column-major, `m <= 9`) has a
+/// Cholesky factorization with positive pivots.
+fn is_positive_definite(m: usize, b: &[f64], shift: f64) -> bool {
+    let mut l = [0.0; 81];
+    for j in 0..m {
+        let mut pivot = b[j * m + j] + shift;
+        for k in 0..j {
+            pivot -= l[k * m + j] * l[k * m + j];
+        }
+        if !(pivot > 0.0) {
+            return false;
+        }
+        let root = pivot.sqrt();
+        l[j * m + j] = root;
+        for i in j + 1..m {
+            let mut value = b[j * m + i];
+            for k in 0..j {
+                value -= l[k * m + i] * l[k * m + j];
+            }
+            l[j * m + i] = value / root;
+        }
+    }
+    true
+}
+
 /// [`project_to_psd`] of the symmetric Hessian `a` (lower triangle read) of an energy of
 /// `N / dim` points in `dim` dimensions that is invariant under translating all points
 /// together, so that `a` annihilates the `dim` translations.
@@ -110,6 +138,13 @@ pub(crate) fn project_to_psd_translation_invariant<const N: usize>(
             b[col * m + row] = mean;
             b[row * m + col] = mean;
         }
+    }
+    // A positive-definite B maps no eigenvalue: a Cholesky factorization proves it at a
+    // fraction of the decomposition's cost. The shift by 1e-13 of the trace lets through
+    // PSD matrices whose zero eigenvalues came out of rounding a little negative (an element at
+    // rest), which the projection would move by less than that.
+    if is_positive_definite(m, &b[..m * m], PD_SHIFT * (0..m).map(|j| b[j * m + j].abs()).sum::<f64>()) {
+        return lower;
     }
     let Some((values, vectors)) = symmetric_eigen(m, &b[..m * m]) else {
         return lower.map(|_| f64::NAN);

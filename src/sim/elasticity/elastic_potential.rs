@@ -196,7 +196,10 @@ impl ElasticPotential {
     pub fn hessian(&self, mesh: &TetMesh, x: &[f64], psd: PSDProjectionMethod) -> Result<SparseColMat<usize, f64>> {
         self.check_derivable(mesh, x)?;
         let mut assembly = HessianAssembly::new(mesh.hessian_pattern().clone());
-        assembly.add_local_hessians::<12, _>(
+        // Ψ(F) depends on differences of the corners only (F = Ds Dm⁻¹), so each projection can
+        // run on the 9x9 block orthogonal to translations (the same projected matrix, to
+        // rounding, for a third of the eigen-decomposition's cost).
+        assembly.add_translation_invariant_local_hessians::<12, _>(
             &Self::elements(mesh),
             x,
             |element, local| {
