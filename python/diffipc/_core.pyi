@@ -1350,3 +1350,162 @@ def point_triangle_distances(p: Any, v0: Any, v1: Any, v2: Any) -> Any:
     (`v0`, `v1`, `v2`, each (M, 3)): returns (N, M) squared distances (the full point-triangle
     distance: to the face, an edge or a vertex, whichever is nearest) and (N, M, 3) nearest
     points on the triangles."""
+
+
+# The implicit-Euler IPC simulator (issue 8).
+
+class IPCImplicitEulerSolver:
+    """The settings of the implicit-Euler IPC solver: each step minimises
+    ``1/2 (x - x_hat)^T M (x - x_hat) + h^2 Psi(x) + kappa B(x) + h D`` by Newton's method with
+    PSD-projected Hessians and a CCD-filtered line search, so no iterate penetrates.
+
+    ``dt`` the time step (s, > 0); ``gravity`` a number (along y, the up axis) or 3 components
+    (m/s^2); ``dhat`` the barrier's activation distance (m, > 0); ``barrier_stiffness`` None for
+    the adaptive kappa or a fixed positive value; ``friction_mu`` (>= 0) and ``epsv`` (m/s, > 0)
+    the lagged friction; ``ground_height`` a ground plane y = height or None;
+    ``newton_tolerance`` (> 0, relative to the bounding-box diagonal per second);
+    ``max_newton_iterations``, ``max_line_search_steps`` (>= 1) the limits beyond which a step
+    fails with RuntimeError; ``dmin`` (>= 0) the thickness; ``lagged_iterations`` (>= 1);
+    ``derivatives`` "handwritten" or "autodiff" (or a :class:`Derivatives`); ``planes`` more
+    half-spaces as (origin, normal) pairs, the normal pointing to the free side. A value out
+    of range raises ValueError naming it."""
+    def __init__(self, dt: float = 0.01, gravity: float | ArrayLike = -9.8, dhat: float = 1e-3,
+                 barrier_stiffness: float | None = None, friction_mu: float = 0.0, epsv: float = 1e-3,
+                 ground_height: float | None = None, newton_tolerance: float = 1e-5,
+                 max_newton_iterations: int = 100, dmin: float = 0.0, lagged_iterations: int = 1,
+                 derivatives: str | Derivatives = "handwritten",
+                 planes: Sequence[tuple[ArrayLike, ArrayLike]] | None = None,
+                 broad_phase_method: BroadPhaseMethod = ..., max_line_search_steps: int = 40) -> None: ...
+    def __eq__(self, value: object, /) -> bool:
+        """Equal settings."""
+    def __reduce__(self) -> tuple[Any, ...]:
+        """Pickles as the constructor call with every setting."""
+    def __repr__(self, /) -> str:
+        """Return repr(self)."""
+    @property
+    def dt(self) -> float:
+        """The time step (s)."""
+    @property
+    def gravity(self) -> float | tuple[float, float, float]:
+        """The gravitational acceleration: its y component when it is along y, else 3 components."""
+    @property
+    def gravity_vector(self) -> tuple[float, float, float]:
+        """The gravitational acceleration's 3 components (m/s^2)."""
+    @property
+    def dhat(self) -> float:
+        """The barrier's activation distance (m)."""
+    @property
+    def barrier_stiffness(self) -> float | None:
+        """The fixed barrier stiffness, or None for the adaptive one."""
+    @property
+    def friction_mu(self) -> float:
+        """The friction coefficient."""
+    @property
+    def epsv(self) -> float:
+        """The friction's static velocity threshold (m/s)."""
+    @property
+    def ground_height(self) -> float | None:
+        """The ground plane's height, or None."""
+    @property
+    def newton_tolerance(self) -> float:
+        """Newton's tolerance."""
+    @property
+    def max_newton_iterations(self) -> int:
+        """Newton iterations per solve before a step fails."""
+    @property
+    def max_line_search_steps(self) -> int:
+        """Line-search halvings before a step fails."""
+    @property
+    def dmin(self) -> float:
+        """The thickness (m)."""
+    @property
+    def lagged_iterations(self) -> int:
+        """Friction lagging iterations per step."""
+    @property
+    def derivatives(self) -> str:
+        """"handwritten" or "autodiff"."""
+    @property
+    def planes(self) -> list[tuple[list[float], list[float]]]:
+        """The half-spaces besides the ground: (origin, unit normal) pairs."""
+    @property
+    def broad_phase_method(self) -> BroadPhaseMethod:
+        """The broad phase of collisions and CCD."""
+
+class Simulator:
+    """An implicit-Euler IPC simulation: ``mesh`` a :class:`TetrahedralMesh`, ``material`` a
+    ``diffipc.material`` class (global or per-element parameters), ``solver`` an
+    :class:`IPCImplicitEulerSolver`, ``density`` (kg/m^3, > 0). Starts at rest in the rest
+    positions; an intersecting start, a vertex not above the ground or a plane, or a bad setting
+    raises ValueError before any step. Steps release the GIL; a step that does not converge
+    raises RuntimeError and leaves the state as it was."""
+    def __init__(self, mesh: TetrahedralMesh, material: Material, solver: IPCImplicitEulerSolver,
+                 density: float = 1000.0) -> None: ...
+    def step(self) -> dict[str, Any]:
+        """One time step; its diagnostics: newton_iterations, line_search_steps, min_distance
+        (inf when nothing is within dhat + dmin), energy, barrier_stiffness, num_collisions,
+        symbolic_factorizations, time (s, after the step), seconds (wall clock)."""
+    def rollout(self, num_steps: int, progress: bool | None = None, frames: str | None = None) -> dict[str, Any]:
+        """``num_steps`` steps: a dict of ``positions`` and ``velocities`` (num_steps + 1, N, 3)
+        (entry 0 the state before) and ``diagnostics`` (a list of ``step()`` dicts). ``progress``
+        shows a tqdm bar if tqdm is installed (None: when num_steps >= 100 and stderr is a
+        terminal); ``frames`` a format string such as "out/frame_{:04d}.ply" (or .obj): the
+        boundary surface of every state is written there."""
+    def set_state(self, positions: ArrayLike, velocities: ArrayLike) -> None:
+        """Sets positions and velocities (N, 3); ValueError, changing nothing, if they are
+        malformed, not finite, inverted, intersecting or below a plane."""
+    def fix_vertices(self, indices: Sequence[int]) -> None:
+        """Fixes these vertices where they are now (zero velocity from now on)."""
+    def mechanical_energy(self) -> float:
+        """Kinetic + elastic + gravitational potential energy (relative to the origin) (J)."""
+    @staticmethod
+    def _from_state(mesh: TetrahedralMesh, material: Material, solver: IPCImplicitEulerSolver, density: float,
+                    state: dict[str, Any]) -> Simulator:
+        """The simulation a pickled state describes (checked as the setters check)."""
+    def __eq__(self, value: object, /) -> bool:
+        """Equal mesh, material, solver, density and state."""
+    def __reduce__(self) -> tuple[Any, ...]:
+        """Pickles as ``Simulator._from_state(mesh, material, solver, density, state)``."""
+    def __repr__(self, /) -> str:
+        """Return repr(self)."""
+    @property
+    def positions(self) -> NDArray[np.float64]:
+        """The positions (N, 3); settable (checked)."""
+    @positions.setter
+    def positions(self, value: ArrayLike) -> None: ...
+    @property
+    def velocities(self) -> NDArray[np.float64]:
+        """The velocities (N, 3); settable (checked)."""
+    @velocities.setter
+    def velocities(self, value: ArrayLike) -> None: ...
+    @property
+    def external_forces(self) -> NDArray[np.float64]:
+        """The external force per vertex (N, 3) (N), held over the next steps; settable."""
+    @external_forces.setter
+    def external_forces(self, value: ArrayLike) -> None: ...
+    @property
+    def fixed_vertices(self) -> NDArray[np.int64]:
+        """The fixed vertices, increasing."""
+    @property
+    def time(self) -> float:
+        """The simulated time (s)."""
+    @property
+    def num_steps(self) -> int:
+        """The number of steps taken."""
+    @property
+    def barrier_stiffness(self) -> float | None:
+        """The barrier stiffness of the last step (None before the first adaptive step)."""
+    @property
+    def masses(self) -> NDArray[np.float64]:
+        """The lumped vertex masses (N,) (kg)."""
+    @property
+    def density(self) -> float:
+        """The density (kg/m^3)."""
+    @property
+    def mesh(self) -> TetrahedralMesh:
+        """The tetrahedral mesh."""
+    @property
+    def material(self) -> Material:
+        """The material."""
+    @property
+    def solver(self) -> IPCImplicitEulerSolver:
+        """The solver settings."""

@@ -16,6 +16,7 @@ mod linalg;
 mod material;
 mod mesh;
 mod potentials;
+mod simulator;
 mod state;
 mod step_size;
 mod stiffness;
@@ -38,6 +39,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     material::register(m)?;
     mesh::register(m)?;
     potentials::register(m)?;
+    simulator::register(m)?;
     stiffness::register(m)?;
     step_size::register(m)?;
     tet_mesh::register(m)?;

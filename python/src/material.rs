@@ -89,6 +89,11 @@ pub struct Material {
 }
 
 impl Material {
+    /// The elastic energy over a mesh.
+    pub(crate) fn potential(&self) -> &ElasticPotential {
+        &self.potential
+    }
+
     fn build(
         model: MaterialModel,
         youngs_modulus: &Bound<'_, PyAny>,

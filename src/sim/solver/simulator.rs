@@ -148,6 +148,11 @@ impl Simulator {
         Ok(())
     }
 
+    /// The external force on every vertex (flat row-major, N).
+    pub fn external_forces(&self) -> &[f64] {
+        &self.external_forces
+    }
+
     /// The positions (flat row-major).
     pub fn positions(&self) -> &[f64] {
         &self.x
@@ -161,6 +166,23 @@ impl Simulator {
     /// The simulated time (s).
     pub fn time(&self) -> f64 {
         self.time
+    }
+
+    /// Restores the clock of a saved simulation (for unpickling and checkpoints): the simulated
+    /// `time` (s), the number of steps taken and the adaptive barrier stiffness carried into the
+    /// next step (`None`: none yet; ignored with a fixed stiffness). Fails, changing nothing, on
+    /// a time that is not finite or a stiffness that is not positive and finite.
+    pub fn restore_progress(&mut self, time: f64, num_steps: usize, barrier_stiffness: Option<f64>) -> Result<()> {
+        check_finite("time", &[time])?;
+        if let Some(kappa) = barrier_stiffness {
+            check_positive("barrier_stiffness", kappa)?;
+        }
+        self.time = time;
+        self.steps = num_steps;
+        if let BarrierStiffness::Adaptive { .. } = self.options.barrier_stiffness {
+            self.kappa = barrier_stiffness;
+        }
+        Ok(())
     }
 
     /// The number of steps taken.
