@@ -50,6 +50,15 @@ def surface_of_full_mesh():
     return diffipc.CollisionMesh.build_from_full_mesh(V, diffipc.edges(F), F)
 
 
+def simulator():
+    """A simulation of a small cube above the ground after two steps, one vertex fixed."""
+    solver = diffipc.IPCImplicitEulerSolver(ground_height=-0.052)
+    sim = diffipc.Simulator(_core.TetrahedralMesh.create_cube(2, 0.1), _core.NeoHookean(1e5, 0.4), solver)
+    sim.fix_vertices([0])
+    sim.rollout(2)
+    return sim
+
+
 def instances(scene):
     """At least one instance of every class of _core, by class name."""
     rest, E, F, V, mesh, collisions = scene
@@ -92,6 +101,11 @@ def instances(scene):
         "StableNeoHookean": [_core.StableNeoHookean(), _core.StableNeoHookean(3e5, np.full(48, 0.35))],
         "FixedCorotated": [_core.FixedCorotated(4e5, 0.2, diffipc.Derivatives.AUTODIFF)],
         "VertexRepulsion": [_core.VertexRepulsion(0.05, 1e3, 10)],
+        "IPCImplicitEulerSolver": [diffipc.IPCImplicitEulerSolver(),
+                                   diffipc.IPCImplicitEulerSolver(0.005, [0.0, 0.0, -9.8], 2e-3, 1e4, 0.3,
+                                                                  ground_height=-1.0, derivatives="autodiff",
+                                                                  planes=[([1, 0, 0], [-1, 0, 0])])],
+        "Simulator": [simulator()],
     }
     for name in ("ClampedLogBarrier", "NormalizedClampedLogBarrier", "ClampedLogSqBarrier", "CubicBarrier",
                  "TwoStageBarrier"):
