@@ -4,8 +4,8 @@ SHELL := /bin/bash
 PYTHON ?= python3
 VENV := $(CURDIR)/.venv
 PY := $(VENV)/bin/python
-STAMP := $(VENV)/.installed-v1
-PY_DEPS := maturin numpy scipy pytest hypothesis meshio ipctk==1.6.1
+STAMP := $(VENV)/.installed-v2
+PY_DEPS := maturin numpy scipy pytest hypothesis meshio tqdm ipctk==1.6.1
 # Proptest cases per property; raise it for a deeper run: make test PROPTEST_CASES=2000
 PROPTEST_CASES ?= 64
 export PROPTEST_CASES
@@ -38,6 +38,7 @@ demo: develop-release
 	cargo run --release --example tutorial
 	cargo run --release --example verify_derivatives
 	$(PY) python/examples/distances_and_barriers.py
+	$(PY) python/examples/drop_cube.py
 
 bench: develop-release
 	cargo bench --bench kernels --bench broad_phase

@@ -252,3 +252,26 @@ fn bad_input_is_refused_before_any_step() {
     assert!(sim.positions().iter().all(|p| p.is_finite()));
     assert_eq!(sim.rollout(1).unwrap().positions.len(), 2);
 }
+
+#[test]
+fn a_simulation_restored_from_its_state_and_progress_resumes_bit_for_bit() {
+    let new = || {
+        Simulator::new(TetMesh::cube(2, 0.1).unwrap(), neo_hookean(1e5), 1000.0, SolverOptions::default())
+            .unwrap()
+            .with_ground(-0.052)
+            .unwrap()
+    };
+    let mut original = new();
+    original.rollout(3).unwrap();
+    let mut restored = new();
+    restored.set_state(original.positions(), original.velocities()).unwrap();
+    restored.restore_progress(original.time(), original.num_steps(), original.barrier_stiffness()).unwrap();
+    assert_eq!((restored.time(), restored.num_steps()), (original.time(), original.num_steps()));
+    assert_eq!(restored.barrier_stiffness(), original.barrier_stiffness());
+    let (a, b) = (original.rollout(2).unwrap(), restored.rollout(2).unwrap());
+    assert_eq!(a.positions, b.positions);
+    assert_eq!(a.velocities, b.velocities);
+    assert!(matches!(restored.restore_progress(f64::NAN, 0, None), Err(Error::NotFinite { .. })));
+    assert!(matches!(restored.restore_progress(0.0, 0, Some(-1.0)), Err(Error::OutOfRange { .. })));
+    assert_eq!(restored.num_steps(), 5);
+}

@@ -5,7 +5,9 @@ any step, a step that does not converge raises RuntimeError and keeps the state,
 and simulations pickle, and stepping releases the GIL. Small scenes (a cube of 2^3 cells)
 keep the whole file to seconds in the dev build."""
 
+import importlib.util
 import pickle
+import sys
 import threading
 import time
 
@@ -126,11 +128,18 @@ def test_rollout_writes_frames_meshio_reads(tmp_path):
         sim.rollout(1, frames=str(tmp_path / "frame.ply"))
 
 
-def test_progress_bar_is_optional():
+def test_progress_bar_is_optional(monkeypatch, capsys):
     sim = dropped_cube()
-    # With or without tqdm installed, a bar asked for is no error; zero steps return the state.
+    if importlib.util.find_spec("tqdm") is not None:
+        sim.rollout(2, progress=True)
+        assert "2/2" in capsys.readouterr().err
+    # Short rollouts show no bar by default; without tqdm a bar asked for is no error.
+    sim.rollout(1)
+    assert "1/1" not in capsys.readouterr().err
+    monkeypatch.setitem(sys.modules, "tqdm", None)
+    monkeypatch.setitem(sys.modules, "tqdm.auto", None)
     result = sim.rollout(1, progress=True)
-    assert len(result["diagnostics"]) == 1
+    assert len(result["diagnostics"]) == 1 and "1/1" not in capsys.readouterr().err
     result = sim.rollout(0)
     assert result["positions"].shape == (1, 27, 3) and result["diagnostics"] == []
 
