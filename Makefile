@@ -43,6 +43,7 @@ demo: develop-release
 bench: develop-release
 	cargo bench --bench kernels --bench broad_phase
 	$(PY) python/benchmarks/run.py
+	$(PY) python/benchmarks/sim.py
 
 # The release wheel, installed into a fresh virtual environment of its own, passes the
 # tutorial test there (run from outside the source tree, so the wheel is what is imported).

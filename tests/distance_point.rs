@@ -136,12 +136,14 @@ fn a_point_in_the_triangles_plane_just_beyond_a_vertex_is_closest_to_that_vertex
     // side face of the lower one, 5 mm beyond its top vertex t2. Rounding put (p - t2)·(t1 - t2)
     // at +1.6e-34 (not <= 0) and p's parameter along edge t1 t2 exactly at 1, so every vertex and
     // edge test failed and the type used to fall through to P_T (distance 0: a CCD reporting an
-    // impact at t = 0 between bodies 5 mm apart). IPC Toolkit 1.6.1 answers P_T2.
+    // impact at t = 0 between bodies 5 mm apart). IPC Toolkit 1.6.1 answers P_T2; the point
+    // sits exactly at the end of edge t1 t2 too, where that edge's distance is the same.
     let p = v3(-0.050000000000000065, 0.41520000000000024, -0.04999999999999996);
     let t0 = v3(-0.050000000000000065, 0.31020000000000025, -0.04999999999999996);
     let t1 = v3(-0.05000000000000003, 0.41020000000000023, 0.05000000000000004);
     let t2 = v3(-0.05000000000000007, 0.41020000000000023, -0.04999999999999996);
-    assert_eq!(point_triangle_distance_type(&p, &t0, &t1, &t2), T::P_T2);
+    let dtype = point_triangle_distance_type(&p, &t0, &t1, &t2);
+    assert!(matches!(dtype, T::P_T2 | T::P_E1), "{dtype:?}");
     let d = point_triangle_distance(&p, &t0, &t1, &t2, T::AUTO);
     assert!((d - 2.5e-5).abs() < 1e-15, "{d}");
 }

@@ -1,13 +1,13 @@
 """Helpers of ``Simulator.rollout``: the optional tqdm progress bar and the frame files (the
-boundary surface of every state, ASCII PLY or OBJ by the file's suffix).
-
-The writer here is private and small; ``diffipc.mesh.write_surface`` (once it exists) is the
-public one."""
+boundary surface of every state, binary PLY or OBJ by the file's suffix, written by
+:func:`diffipc.mesh.write_surface`)."""
 
 import os
 import sys
 
 import numpy as np
+
+from .mesh import write_surface
 
 #: The number of steps from which a rollout shows a progress bar by default (on a terminal).
 PROGRESS_MIN_STEPS = 100
@@ -27,32 +27,6 @@ def progress_bar(num_steps, progress):
     except ImportError:
         return None
     return tqdm(total=num_steps, unit="step", desc="diffipc rollout")
-
-
-def write_surface(path, vertices, faces):
-    """Writes the triangle mesh (``vertices`` (N, 3), ``faces`` (F, 3) indices) to ``path`` as
-    ASCII PLY (``.ply``) or OBJ (``.obj``); other suffixes raise ValueError."""
-    vertices = np.asarray(vertices, dtype=float)
-    faces = np.asarray(faces, dtype=np.int64)
-    suffix = os.path.splitext(str(path))[1].lower()
-    if suffix not in (".ply", ".obj"):
-        raise ValueError(f"frames: expected a path ending in .ply or .obj, got {str(path)!r}")
-    vertex_lines = "\n".join(" ".join(repr(float(c)) for c in v) for v in vertices)
-    if suffix == ".ply":
-        face_lines = "\n".join("3 " + " ".join(str(i) for i in f) for f in faces)
-        header = (
-            "ply\nformat ascii 1.0\ncomment written by diffipc\n"
-            f"element vertex {len(vertices)}\nproperty double x\nproperty double y\nproperty double z\n"
-            f"element face {len(faces)}\nproperty list uchar int vertex_indices\nend_header\n"
-        )
-        text = header + vertex_lines + "\n" + face_lines + "\n"
-    else:
-        # OBJ indices start at 1.
-        text = ("".join(f"v {line}\n" for line in vertex_lines.split("\n")) if len(vertices) else "") + "".join(
-            "f " + " ".join(str(i + 1) for i in f) + "\n" for f in faces
-        )
-    with open(path, "w") as file:
-        file.write(text)
 
 
 class FrameWriter:
@@ -81,3 +55,4 @@ class FrameWriter:
         if directory:
             os.makedirs(directory, exist_ok=True)
         write_surface(path, np.asarray(positions)[self.boundary_vertices], self.faces)
+

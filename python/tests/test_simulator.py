@@ -268,8 +268,13 @@ def test_handwritten_and_autodiff_derivatives_agree():
 def test_rollout_releases_the_gil():
     # While one thread steps, the main thread keeps running Python: the longest pause between
     # its ticks stays far below the longest step (a step holding the GIL would pause it for
-    # the whole step).
-    sim = dropped_cube()
+    # the whole step). The cube's resolution grows until a step is long enough to tell (the
+    # dev build needs a coarse one, the release build a finer one).
+    for resolution in (2, 4, 8, 12):
+        solver = diffipc.IPCImplicitEulerSolver(ground_height=GROUND)
+        sim = diffipc.Simulator(cube(resolution), material(), solver)
+        if sim.step()["seconds"] > 0.05:
+            break
     result = {}
     worker = threading.Thread(target=lambda: result.setdefault("rollout", sim.rollout(6)))
     ticks = []

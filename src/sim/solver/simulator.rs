@@ -32,10 +32,10 @@ const DHAT_EPSILON_SCALE: f64 = 1e-9;
 /// ```
 /// use diffipc::sim::{ElasticPotential, Material, Simulator, SolverOptions, TetMesh};
 ///
-/// let mut mesh_positions = TetMesh::cube(2, 0.1)?;
+/// // A 10 cm cube centred at the origin, 1 mm above the ground.
+/// let mesh = TetMesh::cube(2, 0.1)?;
 /// let elasticity = ElasticPotential::new(&Material::neo_hookean(1e5, 0.4)?);
-/// let mut sim = Simulator::new(mesh_positions, elasticity, 1000.0, SolverOptions::default())?
-///     .with_ground(-0.001)?;
+/// let mut sim = Simulator::new(mesh, elasticity, 1000.0, SolverOptions::default())?.with_ground(-0.051)?;
 /// let trajectory = sim.rollout(5)?;
 /// assert_eq!(trajectory.positions.len(), 6);
 /// assert!(trajectory.diagnostics.iter().all(|d| d.newton_iterations >= 1));
