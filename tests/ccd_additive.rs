@@ -5,7 +5,7 @@
 use std::time::Instant;
 
 use diffipc::Error;
-use diffipc::ccd::{AdditiveCcd, CcdOptions, edge_edge_ccd, point_edge_ccd, point_point_ccd, point_triangle_ccd};
+use diffipc::ccd::{AdditiveCcd, CcdOptions, edge_edge_ccd, point_edge_ccd, point_triangle_ccd};
 use diffipc::distance::{PointEdgeDistanceType, point_edge_distance, point_point_distance};
 use nalgebra::{SVector, Vector2, Vector3};
 

@@ -371,11 +371,12 @@ impl Simulator {
                 // The Newton decrement -g·Δx is the decrease the quadratic model promises; below
                 // the rounding of E no step can show progress: converged.
                 let decrement = -gradient.iter().zip(&direction).map(|(g, d)| g * d).sum::<f64>();
-                if decrement <= ROUND_OFF_DECREMENT * problem.value(&at)?.abs() {
+                let energy = problem.value(&at)?;
+                if decrement <= ROUND_OFF_DECREMENT * energy.abs() {
                     converged = true;
                     break;
                 }
-                let (next, halvings) = match self.line_search(&problem, &at, &direction)? {
+                let (next, halvings) = match self.line_search(&problem, &at, energy, &direction)? {
                     LineSearch::Moved(next, halvings) => (next, halvings),
                     LineSearch::Failed(reason) => return Err(Error::NotConverged { what: what(), reason }),
                 };
@@ -455,10 +456,15 @@ impl Simulator {
     }
 
     /// Backtracking from the largest collision-free fraction of `direction`: halves until the
-    /// energy does not increase.
-    fn line_search(&self, problem: &IncrementalPotential, at: &Iterate, direction: &[f64]) -> Result<LineSearch> {
+    /// energy does not increase from `energy` (its value at `at`).
+    fn line_search(
+        &self,
+        problem: &IncrementalPotential,
+        at: &Iterate,
+        energy: f64,
+        direction: &[f64],
+    ) -> Result<LineSearch> {
         let o = &self.options;
-        let energy = problem.value(at)?;
         let end: Vec<f64> = at.x.iter().zip(direction).map(|(x, d)| x + d).collect();
         let collision_end = self.collision_mesh.vertices(&end)?;
         let ccd = compute_collision_free_stepsize_assuming_intersection_free(
