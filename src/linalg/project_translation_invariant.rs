@@ -8,7 +8,7 @@ use super::{PSDProjectionMethod, project_to_psd};
 /// The Helmert basis of the vectors of $\mathbb{R}^K$ orthogonal to $(1, \dots, 1)$: row
 /// $r < K - 1$ is $(1, \dots, 1, -(r + 1), 0, \dots, 0) / \sqrt{(r + 1)(r + 2)}$ ($r + 1$
 /// ones). The rows are orthonormal.
-fn helmert(k: usize) -> [[f64; 4]; 3] {
+pub(crate) fn helmert(k: usize) -> [[f64; 4]; 3] {
     let mut h = [[0.0; 4]; 3];
     for (r, row) in h.iter_mut().enumerate().take(k - 1) {
         let scale = 1.0 / (((r + 1) * (r + 2)) as f64).sqrt();
@@ -131,6 +131,24 @@ pub(crate) fn project_to_psd_translation_invariant<const N: usize>(
             }
         }
     }
+    project_reduced(&mut b[..m * m], k, dim, method, || lower)
+}
+
+/// The projection of a translation-invariant Hessian $a$ of `k` points in `dim` dimensions
+/// from its reduced block $B = Q a Q^T$ (`b`, `m x m` column-major, $m = (k - 1)$ `dim`,
+/// symmetric to rounding; [`project_to_psd_translation_invariant`]); `unprojected()` is $a$
+/// (symmetric), called only if the projection leaves it unchanged, so that a caller can
+/// build the reduced block without $a$ (from a factor of it) and build $a$ only when needed.
+/// `method` must not be [`PSDProjectionMethod::None`] and `b` must be finite.
+pub(crate) fn project_reduced<const N: usize>(
+    b: &mut [f64],
+    k: usize,
+    dim: usize,
+    method: PSDProjectionMethod,
+    unprojected: impl FnOnce() -> SMatrix<f64, N, N>,
+) -> SMatrix<f64, N, N> {
+    let m = (k - 1) * dim;
+    let h = helmert(k);
     // Symmetrise exactly: the two triangles differ by rounding.
     for col in 0..m {
         for row in col + 1..m {
@@ -144,10 +162,10 @@ pub(crate) fn project_to_psd_translation_invariant<const N: usize>(
     // PSD matrices whose zero eigenvalues came out of rounding a little negative (an element at
     // rest), which the projection would move by less than that.
     if is_positive_definite(m, &b[..m * m], PD_SHIFT * (0..m).map(|j| b[j * m + j].abs()).sum::<f64>()) {
-        return lower;
+        return unprojected();
     }
     let Some((values, vectors)) = symmetric_eigen(m, &b[..m * m]) else {
-        return lower.map(|_| f64::NAN);
+        return SMatrix::from_element(f64::NAN);
     };
     let map = |lambda: f64| match method {
         PSDProjectionMethod::Clamp => {
@@ -161,7 +179,7 @@ pub(crate) fn project_to_psd_translation_invariant<const N: usize>(
     };
     let mapped: Vec<f64> = values.iter().map(|&lambda| map(lambda)).collect();
     if mapped == values {
-        return lower;
+        return unprojected();
     }
     // W = Qᵀ V (N x m): W[(i, c), e] = Σ_r h[r][i] V[(r, c), e]; result = W diag(μ) Wᵀ.
     let mut result = SMatrix::<f64, N, N>::zeros();

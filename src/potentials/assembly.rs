@@ -11,6 +11,7 @@ use nalgebra::{SMatrix, SVector};
 use rayon::prelude::*;
 
 use crate::collisions::{Stencil, scatter_add};
+use crate::error::{Error, Result};
 use crate::linalg::{PSDProjectionMethod, project_to_psd, project_to_psd_translation_invariant};
 
 /// $\sum_k$ `local(stencil_k, x_k)`.
@@ -263,10 +264,41 @@ impl HessianPattern {
     /// and the stride between its columns: column `b`·dim + `c` holds, for each vertex
     /// coupled to `b` in ascending order, its `dim` rows.
     fn block(&self, a: usize, b: usize) -> (usize, usize) {
-        let (start, end) = (self.column_starts[b], self.column_starts[b + 1]);
-        let slot = self.rows[start..end].binary_search(&a).expect("the stencil was in the pattern");
-        (self.dim * (self.dim * start + slot), self.dim * (end - start))
+        self.find_block(a, b).expect("the stencil was in the pattern")
     }
+
+    /// [`Self::block`], or `None` if the pair is not in the pattern.
+    fn find_block(&self, a: usize, b: usize) -> Option<(usize, usize)> {
+        let (start, end) = (*self.column_starts.get(b)?, *self.column_starts.get(b + 1)?);
+        let slot = self.rows[start..end].binary_search(&a).ok()?;
+        Some((self.dim * (self.dim * start + slot), self.dim * (end - start)))
+    }
+
+    /// Where the blocks of the stencil of vertices `ids` lie in the values, for
+    /// [`HessianAssembly::add_local_hessians_at`]; `None` if a pair of them is not in the
+    /// pattern. For a fixed pattern (a mesh's elements) these are found once, so that each
+    /// assembly scatters without searching.
+    pub fn stencil_blocks<const K: usize>(&self, ids: &[usize; K]) -> Option<StencilBlocks<K>> {
+        let mut blocks = StencilBlocks { first: [[0; K]; K], stride: [0; K] };
+        for (kb, &b) in ids.iter().enumerate() {
+            for (ka, &a) in ids.iter().enumerate() {
+                let (first, stride) = self.find_block(a, b)?;
+                blocks.first[kb][ka] = first;
+                blocks.stride[kb] = stride;
+            }
+        }
+        Some(blocks)
+    }
+}
+
+/// Where the `dim x dim` blocks of a stencil of `K` vertices lie in the values of a
+/// [`HessianAssembly`] on one [`HessianPattern`] ([`HessianPattern::stencil_blocks`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct StencilBlocks<const K: usize> {
+    /// `first[kb][ka]`: the value index of entry (0, 0) of the block of vertices (`ka`, `kb`).
+    first: [[usize; K]; K],
+    /// `stride[kb]`: the distance between consecutive columns of vertex `kb`'s blocks.
+    stride: [usize; K],
 }
 
 /// A sparse Hessian summed from local Hessians on a fixed [`HessianPattern`].
@@ -343,6 +375,49 @@ impl HessianAssembly {
                 self.scatter(s.vertex_ids(), hessian);
             }
         }
+    }
+
+    /// Adds `local(k)`, the (already projected, if wanted) Hessian of the `k`-th stencil of
+    /// `K` vertices, at the blocks `blocks[k]` ([`HessianPattern::stencil_blocks`] of this
+    /// assembly's pattern), for every `k`; the local Hessians are computed in parallel.
+    /// Fails if `N` is not `K` times the pattern's dimension. Panics if `blocks` come from a
+    /// pattern with fewer values.
+    pub fn add_local_hessians_at<const N: usize, const K: usize>(
+        &mut self,
+        blocks: &[StencilBlocks<K>],
+        local: impl Fn(usize) -> SMatrix<f64, N, N> + Sync,
+    ) -> Result<()> {
+        let dim = self.pattern.dim;
+        if N != K * dim {
+            return Err(Error::Shape {
+                name: "local".into(),
+                expected: format!("{K} x {dim} rows and columns (stencils of {K} vertices in {dim} dimensions)"),
+                got: format!("{N}"),
+            });
+        }
+        let mut hessians: Vec<SMatrix<f64, N, N>> = Vec::with_capacity(CHUNK.min(blocks.len()));
+        for (c, chunk) in blocks.chunks(CHUNK).enumerate() {
+            (c * CHUNK..c * CHUNK + chunk.len())
+                .into_par_iter()
+                .with_min_len(64)
+                .map(&local)
+                .collect_into_vec(&mut hessians);
+            for (stencil, hessian) in chunk.iter().zip(&hessians) {
+                for kb in 0..K {
+                    let stride = stencil.stride[kb];
+                    for c in 0..dim {
+                        let column = &hessian.as_slice()[(kb * dim + c) * N..][..N];
+                        for ka in 0..K {
+                            let global = &mut self.values[stencil.first[kb][ka] + c * stride..][..dim];
+                            for (g, l) in global.iter_mut().zip(&column[ka * dim..][..dim]) {
+                                *g += l;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        Ok(())
     }
 
     fn scatter<const N: usize>(&mut self, ids: &[usize], hessian: &SMatrix<f64, N, N>) {

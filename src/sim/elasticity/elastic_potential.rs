@@ -196,21 +196,21 @@ impl ElasticPotential {
     pub fn hessian(&self, mesh: &TetMesh, x: &[f64], psd: PSDProjectionMethod) -> Result<SparseColMat<usize, f64>> {
         self.check_derivable(mesh, x)?;
         let mut assembly = HessianAssembly::new(mesh.hessian_pattern().clone());
-        // Ψ(F) depends on differences of the corners only (F = Ds Dm⁻¹), so each projection can
-        // run on the 9x9 block orthogonal to translations (the same projected matrix, to
-        // rounding, for a third of the eigen-decomposition's cost).
-        assembly.add_translation_invariant_local_hessians::<12, _>(
-            &Self::elements(mesh),
-            x,
-            |element, local| {
-                let energy = self.element_energy(mesh, element.index);
-                match self.derivatives {
-                    Derivatives::Handwritten => energy.hessian(local),
-                    Derivatives::Autodiff => autodiff_hessian(&energy, local).2,
-                }
-            },
-            psd,
-        );
+        // The handwritten path projects each element from its stress derivative
+        // (ElementEnergy::projected_hessian) and scatters at blocks found once per mesh.
+        match self.derivatives {
+            Derivatives::Handwritten => assembly.add_local_hessians_at::<12, 4>(mesh.hessian_blocks(), |e| {
+                self.element_energy(mesh, e).projected_hessian(&mesh.element_positions(e, x), psd)
+            })?,
+            // Ψ(F) depends on differences of the corners only (F = Ds Dm⁻¹), so each
+            // projection can run on the 9x9 block orthogonal to translations.
+            Derivatives::Autodiff => assembly.add_translation_invariant_local_hessians::<12, _>(
+                &Self::elements(mesh),
+                x,
+                |element, local| autodiff_hessian(&self.element_energy(mesh, element.index), local).2,
+                psd,
+            ),
+        }
         Ok(assembly.into_sparse())
     }
 

@@ -1,11 +1,11 @@
 //! The elastic energy of one tetrahedron over its 12 dof.
 
-use nalgebra::{Matrix3, SMatrix, SVector};
+use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
 use super::{Lame, MaterialModel};
-use crate::linalg::{PSDProjectionMethod, project_to_psd};
+use crate::linalg::{PSDProjectionMethod, helmert, project_reduced};
 use crate::scalar::{Energy, Handwritten, Scalar};
-use crate::sim::tet_mesh::{deformation_gradient, deformation_gradient_jacobian, shape_gradients};
+use crate::sim::tet_mesh::{deformation_gradient, shape_gradients};
 
 /// $W(x) = V \Psi(F(x))$ for the row-flattened corners $x = (x_0, \dots, x_3)$ of a
 /// tetrahedron with rest volume $V$ and rest shape inverse $D_m^{-1}$, $F = D_s(x) D_m^{-1}$.
@@ -58,9 +58,42 @@ impl ElementEnergy {
         deformation_gradient(x, &self.rest_shape_inverse)
     }
 
-    /// The Hessian projected onto the positive semi-definite cone by `method`.
+    /// The Hessian projected onto the positive semi-definite cone by `method`
+    /// ([`crate::linalg::project_to_psd`] of [`Handwritten::hessian`], to rounding).
+    ///
+    /// $W$ depends on differences of the corners only, so the projection runs on the 9x9
+    /// block $R = Q H Q^T$ orthogonal to translations ($Q = \text{Helmert} \otimes I_3$), which
+    /// is the congruence $V \Gamma^T \frac{\partial P}{\partial F} \Gamma$ with the Helmert
+    /// combinations $\gamma_r = \sum_a Q_{ra} \nabla N_a$ of the shape gradients in place of
+    /// them: the 12x12 Hessian is built only if the projection leaves it unchanged.
     pub fn projected_hessian(&self, x: &SVector<f64, 12>, method: PSDProjectionMethod) -> SMatrix<f64, 12, 12> {
-        project_to_psd(&self.hessian(x), method)
+        let dp = self.stress_derivative(x);
+        if method == PSDProjectionMethod::None {
+            return self.hessian_of(&dp);
+        }
+        if !dp.iter().all(|v| v.is_finite()) {
+            return SMatrix::from_element(f64::NAN);
+        }
+        let g = shape_gradients(&self.rest_shape_inverse);
+        let h = helmert(4);
+        let gamma: [Vector3<f64>; 3] = std::array::from_fn(|r| (0..4).map(|a| g[a] * h[r][a]).sum());
+        let mut reduced = [0.0; 81];
+        congruence(&gamma, &dp, self.rest_volume, &mut reduced);
+        project_reduced(&mut reduced, 4, 3, method, || self.hessian_of(&dp))
+    }
+
+    /// $\frac{\partial \operatorname{vec} P}{\partial \operatorname{vec} F}$ at $F(x)$,
+    /// symmetrised (it is in exact arithmetic: the Hessian of $\Psi$).
+    fn stress_derivative(&self, x: &SVector<f64, 12>) -> SMatrix<f64, 9, 9> {
+        let dp = self.model.first_piola_derivative(&self.deformation_gradient(x), &self.parameters);
+        (dp + dp.transpose()) * 0.5
+    }
+
+    /// $V B^T A B$ for the symmetric stress derivative $A$ (`dp`).
+    fn hessian_of(&self, dp: &SMatrix<f64, 9, 9>) -> SMatrix<f64, 12, 12> {
+        let mut h = SMatrix::<f64, 12, 12>::zeros();
+        congruence(&shape_gradients(&self.rest_shape_inverse), dp, self.rest_volume, h.as_mut_slice());
+        h
     }
 
     /// $V B^T \operatorname{vec}(M)$: a stress-like $M$ pulled back to the 12 dof.
@@ -102,11 +135,32 @@ impl Handwritten<12> for ElementEnergy {
     }
 
     fn hessian(&self, x: &SVector<f64, 12>) -> SMatrix<f64, 12, 12> {
-        let f = self.deformation_gradient(x);
-        let b = deformation_gradient_jacobian(&self.rest_shape_inverse);
-        let dp = self.model.first_piola_derivative(&f, &self.parameters);
-        let h = b.transpose() * dp * b * self.rest_volume;
-        // Symmetric in exact arithmetic; make it so in floating point for the projection.
-        (h + h.transpose()) * 0.5
+        self.hessian_of(&self.stress_derivative(x))
+    }
+}
+
+/// `out` $= s\,G^T A G$ (`3K x 3K`, column-major) for the symmetric 9x9 `a` and
+/// $G = [g_0, \dots, g_{K-1}] \otimes I_3$ acting like $B$: its `3 x 3` block $(a, b)$ is
+/// $s \sum_{k,l} g_a[k]\, g_b[l]\, A_{(k,l)}$ with $A_{(k,l)}$ the `3 x 3` blocks of $A$
+/// (rows $i + 3k$, columns $j + 3l$). The sparsity of $B$ is used (a tenth of the dense
+/// products' work) and the upper triangle computed, then mirrored, so `out` is exactly
+/// symmetric.
+fn congruence<const K: usize>(g: &[Vector3<f64>; K], a: &SMatrix<f64, 9, 9>, s: f64, out: &mut [f64]) {
+    let n = 3 * K;
+    for (b, gb) in g.iter().enumerate() {
+        for j in 0..3 {
+            // Column 3b + j of A G.
+            let ag: [f64; 9] =
+                std::array::from_fn(|r| gb[0] * a[(r, j)] + gb[1] * a[(r, j + 3)] + gb[2] * a[(r, j + 6)]);
+            let col = 3 * b + j;
+            for (a, ga) in g.iter().enumerate().take(b + 1) {
+                for i in 0..if a == b { j + 1 } else { 3 } {
+                    let row = 3 * a + i;
+                    let value = s * (ga[0] * ag[i] + ga[1] * ag[i + 3] + ga[2] * ag[i + 6]);
+                    out[col * n + row] = value;
+                    out[row * n + col] = value;
+                }
+            }
+        }
     }
 }

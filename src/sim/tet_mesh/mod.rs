@@ -19,7 +19,7 @@ use rayon::prelude::*;
 
 use crate::error::{Error, Result, check_positive};
 use crate::mesh::{CollisionMesh, check_positions};
-use crate::potentials::assembly::HessianPattern;
+use crate::potentials::assembly::{HessianPattern, StencilBlocks};
 
 /// The relative volume below which a tetrahedron counts as degenerate: $6V \le 10^{-12}
 /// \ell_{max}^3$ with $\ell_{max}$ its longest edge (a flat or needle element whose shape
@@ -54,6 +54,7 @@ pub struct TetMesh {
     rest_volumes: Vec<f64>,
     boundary: BoundarySurface,
     hessian_pattern: OnceLock<HessianPattern>,
+    hessian_blocks: OnceLock<Vec<StencilBlocks<4>>>,
 }
 
 impl TetMesh {
@@ -124,6 +125,7 @@ impl TetMesh {
             rest_volumes,
             boundary,
             hessian_pattern: OnceLock::new(),
+            hessian_blocks: OnceLock::new(),
         })
     }
 
@@ -247,6 +249,19 @@ impl TetMesh {
         self.hessian_pattern.get_or_init(|| {
             let stencils: Vec<&[usize]> = self.tetrahedra.iter().map(|t| &t[..]).collect();
             HessianPattern::new(self.num_vertices(), 3, &stencils)
+        })
+    }
+
+    /// Where each element's 16 vertex blocks lie in the values of a Hessian on
+    /// [`Self::hessian_pattern`] ([`HessianPattern::stencil_blocks`]), found on first use and
+    /// kept, so that assembling an elastic Hessian does no search.
+    pub fn hessian_blocks(&self) -> &[StencilBlocks<4>] {
+        self.hessian_blocks.get_or_init(|| {
+            let pattern = self.hessian_pattern();
+            self.tetrahedra
+                .iter()
+                .map(|t| pattern.stencil_blocks(t).expect("the pattern was built from the elements"))
+                .collect()
         })
     }
 }
