@@ -435,6 +435,34 @@ fn direct_sparse_assembly_equals_summed_triplets() {
 }
 
 #[test]
+fn assembly_at_precomputed_blocks_equals_the_searched_one() {
+    use diffipc::potentials::assembly::{HessianAssembly, HessianPattern};
+    use nalgebra::{SMatrix, SVector};
+    let stencils = [Ids([0, 3, 1]), Ids([3, 4, 6]), Ids([0, 3, 1]), Ids([6, 6, 2]), Ids([4, 0, 8])];
+    let (dim, num_vertices) = (2, 9);
+    let vertices: Vec<f64> = (0..num_vertices * dim).map(|k| (k as f64 * 0.37).sin()).collect();
+    let local = |s: &Ids, x: &SVector<f64, 6>| {
+        SMatrix::<f64, 6, 6>::from_fn(|i, j| x[i] * x[j] + (s.0[0] + 3 * i + 5 * j) as f64 * 0.01 - 0.2)
+    };
+    let ids: Vec<&[usize]> = stencils.iter().map(|s| &s.0[..]).collect();
+    let pattern = HessianPattern::new(num_vertices, dim, &ids);
+    let mut searched = HessianAssembly::new(pattern.clone());
+    searched.add_local_hessians::<6, _>(&stencils, &vertices, local, PSDProjectionMethod::None);
+    let blocks: Vec<_> = stencils.iter().map(|s| pattern.stencil_blocks(&s.0).expect("in the pattern")).collect();
+    let mut direct = HessianAssembly::new(pattern.clone());
+    let gathered = |s: &Ids| SVector::<f64, 6>::from_fn(|i, _| vertices[s.0[i / dim] * dim + i % dim]);
+    direct.add_local_hessians_at::<6, 3>(&blocks, |k| local(&stencils[k], &gathered(&stencils[k]))).expect("6 = 3 x 2");
+    assert_eq!(direct.into_sparse().val(), searched.into_sparse().val());
+    // Vertices 5 and 7 share no stencil; 9 is out of range.
+    assert!(pattern.stencil_blocks(&[5, 7]).is_none());
+    assert!(pattern.stencil_blocks(&[0, 9]).is_none());
+    let mut wrong = HessianAssembly::new(pattern);
+    let error =
+        wrong.add_local_hessians_at::<4, 3>(&blocks, |_| SMatrix::<f64, 4, 4>::zeros()).expect_err("4 != 3 x 2");
+    assert!(matches!(error, diffipc::Error::Shape { .. }), "{error}");
+}
+
+#[test]
 fn empty_collision_set_has_a_zero_hessian() {
     let case = two_cubes();
     let h = BarrierPotential::new(case.dhat)

@@ -400,3 +400,42 @@ fn element_energy_of_a_mesh_uses_its_rest_geometry() {
     assert!((energy.deformation_gradient(&x) - Matrix3::identity()).amax() < 1e-15);
     assert!(energy.projected_hessian(&x, PSDProjectionMethod::Abs).symmetric_eigenvalues().min() > -1e-9);
 }
+
+#[test]
+fn element_projected_hessian_equals_the_full_projection() {
+    use diffipc::linalg::project_to_psd;
+    // A rough mesh (irregular rest shapes) and strains from rest to inverted elements.
+    let mesh = TetMesh::cube(2, 0.5).expect("a cube");
+    for model in MODELS {
+        let material = Material::new(model, 1e5, 0.4).expect("valid");
+        for (amplitude, twist) in [(0.0, 0.0), (0.01, 0.0), (0.2, 0.3), (0.6, 1.5)] {
+            let x: Vec<f64> = mesh
+                .rest_positions()
+                .chunks(3)
+                .enumerate()
+                .flat_map(|(v, p)| {
+                    let wobble = 1.0 + amplitude * ((v * 7 % 11) as f64 / 11.0 - 0.4);
+                    let (s, c) = (twist * p[2]).sin_cos();
+                    [wobble * (c * p[0] - s * p[1]), wobble * (s * p[0] + c * p[1]), p[2] * wobble]
+                })
+                .collect();
+            for e in 0..mesh.num_elements() {
+                let energy = ElementEnergy::of_mesh(&mesh, e, &material);
+                let local = mesh.element_positions(e, &x);
+                if !model.allows_inversion() && energy.deformation_gradient(&local).determinant() <= 0.0 {
+                    continue;
+                }
+                let hessian = energy.hessian(&local);
+                for method in [PSDProjectionMethod::None, PSDProjectionMethod::Clamp, PSDProjectionMethod::Abs] {
+                    let expected = project_to_psd(&hessian, method);
+                    let got = energy.projected_hessian(&local, method);
+                    assert!(
+                        (got - expected).amax() <= 1e-12 * hessian.amax(),
+                        "{model:?} {amplitude} element {e} {method:?}: {:e}",
+                        (got - expected).amax() / hessian.amax()
+                    );
+                }
+            }
+        }
+    }
+}
