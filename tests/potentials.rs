@@ -399,18 +399,27 @@ impl diffipc::collisions::Stencil for Ids {
     }
 }
 
+/// Overlapping 2D stencils of 3 vertices (one listed twice, one repeating a vertex; vertices 5
+/// and 7 in none), their dimension, the number of vertices and positions.
+fn assembly_scene() -> ([Ids; 5], usize, usize, Vec<f64>) {
+    let stencils = [Ids([0, 3, 1]), Ids([3, 4, 6]), Ids([0, 3, 1]), Ids([6, 6, 2]), Ids([4, 0, 8])];
+    let (dim, num_vertices) = (2, 9);
+    let vertices: Vec<f64> = (0..num_vertices * dim).map(|k| (k as f64 * 0.37).sin()).collect();
+    (stencils, dim, num_vertices, vertices)
+}
+
+/// A non-symmetric local "Hessian" of a stencil, so misplaced entries show.
+fn assembly_local(s: &Ids, x: &nalgebra::SVector<f64, 6>) -> nalgebra::SMatrix<f64, 6, 6> {
+    nalgebra::SMatrix::<f64, 6, 6>::from_fn(|i, j| x[i] * x[j] + (s.0[0] + 3 * i + 5 * j) as f64 * 0.01 - 0.2)
+}
+
 #[test]
 fn direct_sparse_assembly_equals_summed_triplets() {
     use diffipc::potentials::assembly::{HessianAssembly, HessianPattern};
     use faer::sparse::Triplet;
-    use nalgebra::{SMatrix, SVector};
-    // Overlapping stencils, one listed twice, one repeating a vertex; vertex 5 and 7 in none.
-    let stencils = [Ids([0, 3, 1]), Ids([3, 4, 6]), Ids([0, 3, 1]), Ids([6, 6, 2]), Ids([4, 0, 8])];
-    let (dim, num_vertices) = (2, 9);
-    let vertices: Vec<f64> = (0..num_vertices * dim).map(|k| (k as f64 * 0.37).sin()).collect();
-    let local = |s: &Ids, x: &SVector<f64, 6>| {
-        SMatrix::<f64, 6, 6>::from_fn(|i, j| x[i] * x[j] + (s.0[0] + 3 * i + 5 * j) as f64 * 0.01 - 0.2)
-    };
+    use nalgebra::SVector;
+    let (stencils, dim, num_vertices, vertices) = assembly_scene();
+    let local = assembly_local;
     let ids: Vec<&[usize]> = stencils.iter().map(|s| &s.0[..]).collect();
     let mut assembly = HessianAssembly::new(HessianPattern::new(num_vertices, dim, &ids));
     assembly.add_local_hessians::<6, _>(&stencils[..2], &vertices, local, PSDProjectionMethod::None);
@@ -437,13 +446,9 @@ fn direct_sparse_assembly_equals_summed_triplets() {
 #[test]
 fn assembly_at_precomputed_blocks_equals_the_searched_one() {
     use diffipc::potentials::assembly::{HessianAssembly, HessianPattern};
-    use nalgebra::{SMatrix, SVector};
-    let stencils = [Ids([0, 3, 1]), Ids([3, 4, 6]), Ids([0, 3, 1]), Ids([6, 6, 2]), Ids([4, 0, 8])];
-    let (dim, num_vertices) = (2, 9);
-    let vertices: Vec<f64> = (0..num_vertices * dim).map(|k| (k as f64 * 0.37).sin()).collect();
-    let local = |s: &Ids, x: &SVector<f64, 6>| {
-        SMatrix::<f64, 6, 6>::from_fn(|i, j| x[i] * x[j] + (s.0[0] + 3 * i + 5 * j) as f64 * 0.01 - 0.2)
-    };
+    use nalgebra::SVector;
+    let (stencils, dim, num_vertices, vertices) = assembly_scene();
+    let local = assembly_local;
     let ids: Vec<&[usize]> = stencils.iter().map(|s| &s.0[..]).collect();
     let pattern = HessianPattern::new(num_vertices, dim, &ids);
     let mut searched = HessianAssembly::new(pattern.clone());
@@ -457,8 +462,9 @@ fn assembly_at_precomputed_blocks_equals_the_searched_one() {
     assert!(pattern.stencil_blocks(&[5, 7]).is_none());
     assert!(pattern.stencil_blocks(&[0, 9]).is_none());
     let mut wrong = HessianAssembly::new(pattern);
-    let error =
-        wrong.add_local_hessians_at::<4, 3>(&blocks, |_| SMatrix::<f64, 4, 4>::zeros()).expect_err("4 != 3 x 2");
+    let error = wrong
+        .add_local_hessians_at::<4, 3>(&blocks, |_| nalgebra::SMatrix::<f64, 4, 4>::zeros())
+        .expect_err("4 != 3 x 2");
     assert!(matches!(error, diffipc::Error::Shape { .. }), "{error}");
 }
 
