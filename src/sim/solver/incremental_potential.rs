@@ -80,13 +80,20 @@ impl IncrementalPotential<'_> {
         Ok(total)
     }
 
+    /// $\nabla (\tfrac12 (x - \hat x)^T M (x - \hat x) + h^2 \Psi)$ at `x`: the gradient of the
+    /// terms without contact, full and dense.
+    pub(crate) fn inertia_elastic_gradient(&self, x: &[f64]) -> Result<Vec<f64>> {
+        let h = self.options.dt;
+        let mut gradient = self.elasticity.gradient(self.mesh, x)?;
+        for (k, g) in gradient.iter_mut().enumerate() {
+            *g = h * h * *g + self.masses[k / 3] * (x[k] - self.x_hat[k]);
+        }
+        Ok(gradient)
+    }
+
     /// $\nabla E$ at `at`, full and dense.
     pub(crate) fn gradient(&self, at: &Iterate) -> Result<Vec<f64>> {
-        let h = self.options.dt;
-        let mut gradient = self.elasticity.gradient(self.mesh, &at.x)?;
-        for (k, g) in gradient.iter_mut().enumerate() {
-            *g = h * h * *g + self.masses[k / 3] * (at.x[k] - self.x_hat[k]);
-        }
+        let mut gradient = self.inertia_elastic_gradient(&at.x)?;
         let mut contact = self.barrier.gradient(&at.collisions, self.collision_mesh, &at.collision_x)?;
         if let Some((collisions, potential)) = &self.friction {
             let friction = potential.gradient(collisions, self.collision_mesh, &self.velocities(&at.collision_x))?;

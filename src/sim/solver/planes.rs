@@ -1,11 +1,6 @@
 //! Half-space obstacles in the solver: the start-state check and the largest safe step.
 
-use crate::mesh::{CollisionMesh, Plane};
-
-/// The signed distance of point `p` above `plane` (positive on its free side).
-fn height(plane: &Plane, p: &[f64]) -> f64 {
-    plane.normal().iter().zip(plane.origin()).zip(p).map(|((n, o), x)| n * (x - o)).sum()
-}
+use crate::mesh::CollisionMesh;
 
 /// The first vertex (and the plane's index) of `mesh` at `vertices` that is not farther than
 /// `dmin` above every plane, if any.
@@ -13,7 +8,7 @@ pub(crate) fn first_vertex_too_close(mesh: &CollisionMesh, vertices: &[f64], dmi
     let dim = mesh.dim();
     mesh.planes().iter().enumerate().find_map(|(k, plane)| {
         vertices.chunks_exact(dim).enumerate().find_map(|(v, p)| {
-            let h = height(plane, p);
+            let h = plane.signed_distance(p);
             (h.is_nan() || h <= dmin).then_some((v, k, h))
         })
     })
@@ -32,7 +27,7 @@ pub(crate) fn plane_step_bound(mesh: &CollisionMesh, vertices_t0: &[f64], vertic
     let mut alpha: f64 = 1.0;
     for plane in mesh.planes() {
         for (p0, p1) in vertices_t0.chunks_exact(dim).zip(vertices_t1.chunks_exact(dim)) {
-            let (h0, h1) = (height(plane, p0), height(plane, p1));
+            let (h0, h1) = (plane.signed_distance(p0), plane.signed_distance(p1));
             if h1 <= dmin && h1 < h0 {
                 alpha = alpha.min(CONSERVATIVE_RESCALING * (h0 - dmin) / (h0 - h1));
             }

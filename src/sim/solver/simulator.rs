@@ -436,11 +436,7 @@ impl Simulator {
             &self.collision_mesh,
             &at.collision_x,
         )?)?;
-        let h = o.dt;
-        let mut grad_energy = self.elasticity.gradient(&self.mesh, &at.x)?;
-        for (k, g) in grad_energy.iter_mut().enumerate() {
-            *g = h * h * *g + self.masses[k / 3] * (at.x[k] - problem.x_hat[k]);
-        }
+        let grad_energy = problem.inertia_elastic_gradient(&at.x)?;
         let average_mass = self.masses.iter().sum::<f64>() / self.masses.len() as f64;
         let (kappa0, kappa_max) = initial_barrier_stiffness(
             bbox_diagonal,
