@@ -13,6 +13,7 @@ mod friction_kernels;
 mod linalg;
 mod mesh;
 mod potentials;
+mod rollout_gradients;
 mod scalar;
 mod sim;
 mod simulator;

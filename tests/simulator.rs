@@ -6,7 +6,7 @@ use diffipc::broad_phase::BroadPhaseMethod;
 use diffipc::intersections::has_intersections;
 use diffipc::mesh::Plane;
 use diffipc::scalar::Derivatives;
-use diffipc::sim::{ElasticPotential, Material, Simulator, SolverOptions, TetMesh, Trajectory};
+use diffipc::sim::{ElasticPotential, Material, Rollout, Simulator, SolverOptions, TetMesh};
 
 fn neo_hookean(youngs_modulus: f64) -> ElasticPotential {
     ElasticPotential::new(&Material::neo_hookean(youngs_modulus, 0.4).unwrap())
@@ -14,7 +14,7 @@ fn neo_hookean(youngs_modulus: f64) -> ElasticPotential {
 
 /// Checks every state of `trajectory`: the boundary never intersects itself, no boundary
 /// vertex is below the ground `ground`, and every step's minimum distance exceeds `dmin`.
-fn assert_never_penetrates(sim: &Simulator, trajectory: &Trajectory, ground: f64, dmin: f64) {
+fn assert_never_penetrates(sim: &Simulator, trajectory: &Rollout, ground: f64, dmin: f64) {
     let mesh = sim.collision_mesh();
     for (t, x) in trajectory.positions.iter().enumerate() {
         let vertices = mesh.vertices(x).unwrap();

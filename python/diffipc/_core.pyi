@@ -1385,15 +1385,19 @@ class IPCImplicitEulerSolver:
     ``max_newton_iterations``, ``max_line_search_steps`` (>= 1) the limits beyond which a step
     fails with RuntimeError; ``dmin`` (>= 0) the thickness; ``lagged_iterations`` (>= 1);
     ``derivatives`` "handwritten" or "autodiff" (or a :class:`Derivatives`); ``planes`` more
-    half-spaces as (origin, normal) pairs, the normal pointing to the free side. A value out
-    of range raises ValueError naming it."""
+    half-spaces as (origin, normal) pairs, the normal pointing to the free side;
+    ``polish_steps`` (>= 0) Newton steps with the exact Hessian after each solve converged
+    (projected Newton converges only linearly; these make the solution accurate to rounding,
+    for finite-difference checks of rollout gradients). A value out of range raises ValueError
+    naming it."""
     def __init__(self, dt: float = 0.01, gravity: float | ArrayLike = -9.8, dhat: float = 1e-3,
                  barrier_stiffness: float | None = None, friction_mu: float = 0.0, epsv: float = 1e-3,
                  ground_height: float | None = None, newton_tolerance: float = 1e-5,
                  max_newton_iterations: int = 100, dmin: float = 0.0, lagged_iterations: int = 1,
                  derivatives: str | Derivatives = "handwritten",
                  planes: Sequence[tuple[ArrayLike, ArrayLike]] | None = None,
-                 broad_phase_method: BroadPhaseMethod = ..., max_line_search_steps: int = 40) -> None: ...
+                 broad_phase_method: BroadPhaseMethod = ..., max_line_search_steps: int = 40,
+                 polish_steps: int = 0) -> None: ...
     def __eq__(self, value: object, /) -> bool:
         """Equal settings."""
     def __reduce__(self) -> tuple[Any, ...]:
@@ -1448,6 +1452,55 @@ class IPCImplicitEulerSolver:
     @property
     def broad_phase_method(self) -> BroadPhaseMethod:
         """The broad phase of collisions and CCD."""
+    @property
+    def polish_steps(self) -> int:
+        """Exact-Hessian Newton steps after each converged solve."""
+
+class Rollout:
+    """A rollout of :meth:`Simulator.rollout`: ``positions`` and ``velocities``
+    (num_steps + 1, N, 3), entry 0 the state before the first step, ``external_forces``
+    (num_steps, N, 3), ``diagnostics`` (one dict per step); ``rollout["positions"]`` etc. read
+    them too. :meth:`backward` differentiates a loss over the trajectory by the adjoint of each
+    step's optimality condition (implicit function theorem, exact Hessian at each solution),
+    holding each step's barrier stiffness and every state's contact set fixed; the lagged
+    friction's normal forces and tangent bases are differentiated through their lagging point."""
+    def backward(self, dloss_dpositions: ArrayLike | None = None,
+                 dloss_dvelocities: ArrayLike | None = None) -> dict[str, Any]:
+        """The gradient of a loss L given dL/dx_t and dL/dv_t (arrays shaped like ``positions``;
+        None: L does not depend on them): a dict of ``initial_positions``,
+        ``initial_velocities`` (N, 3), ``external_forces`` (num_steps, N, 3), ``youngs_modulus``
+        and ``poissons_ratio`` (floats for a global material, one per tetrahedron otherwise),
+        ``density`` and ``friction_mu``. ValueError on malformed arrays, RuntimeError if a step's
+        exact Hessian is singular."""
+    def __getitem__(self, key: str) -> Any:
+        """"positions", "velocities", "external_forces" or "diagnostics"."""
+    @staticmethod
+    def _from_parts(mesh: TetrahedralMesh, material: Material, solver: IPCImplicitEulerSolver, density: float,
+                    fixed_vertices: Sequence[int], positions: ArrayLike, velocities: ArrayLike,
+                    external_forces: ArrayLike, diagnostics: list[dict[str, Any]],
+                    records: Sequence[tuple[float, float, ArrayLike | None]]) -> Rollout:
+        """The rollout pickled parts describe (each checked)."""
+    def __eq__(self, value: object, /) -> bool:
+        """Equal simulations, states, forces, diagnostics and records."""
+    def __reduce__(self) -> tuple[Any, ...]:
+        """Pickles as ``Rollout._from_parts(...)``."""
+    def __repr__(self, /) -> str:
+        """Return repr(self)."""
+    @property
+    def positions(self) -> NDArray[np.float64]:
+        """The positions (num_steps + 1, N, 3) (m)."""
+    @property
+    def velocities(self) -> NDArray[np.float64]:
+        """The velocities (num_steps + 1, N, 3) (m/s)."""
+    @property
+    def external_forces(self) -> NDArray[np.float64]:
+        """The external forces of every step (num_steps, N, 3) (N)."""
+    @property
+    def diagnostics(self) -> list[dict[str, Any]]:
+        """One ``step()`` dict per step."""
+    @property
+    def num_steps(self) -> int:
+        """The number of steps."""
 
 class Simulator:
     """An implicit-Euler IPC simulation: ``mesh`` a :class:`TetrahedralMesh`, ``material`` a
@@ -1462,9 +1515,12 @@ class Simulator:
         """One time step; its diagnostics: newton_iterations, line_search_steps, min_distance
         (inf when nothing is within dhat + dmin), energy, barrier_stiffness, num_collisions,
         symbolic_factorizations, time (s, after the step), seconds (wall clock)."""
-    def rollout(self, num_steps: int, progress: bool | None = None, frames: str | None = None) -> dict[str, Any]:
-        """``num_steps`` steps: a dict of ``positions`` and ``velocities`` (num_steps + 1, N, 3)
-        (entry 0 the state before) and ``diagnostics`` (a list of ``step()`` dicts). ``progress``
+    def rollout(self, num_steps: int, forces: ArrayLike | None = None, progress: bool | None = None,
+                frames: str | None = None) -> Rollout:
+        """``num_steps`` steps: a :class:`Rollout` of ``positions`` and ``velocities``
+        (num_steps + 1, N, 3) (entry 0 the state before), ``diagnostics`` (a list of ``step()``
+        dicts) and ``backward``. ``forces`` None (the held external forces) or per-step external
+        forces (num_steps, N, 3), the held ones unchanged after. ``progress``
         shows a tqdm bar if tqdm is installed (None: when num_steps >= 100 and stderr is a
         terminal); ``frames`` a format string such as "out/frame_{:04d}.ply" (or .obj): the
         boundary surface of every state is written there."""

@@ -16,6 +16,7 @@ mod linalg;
 mod material;
 mod mesh;
 mod potentials;
+mod rollout;
 mod simulator;
 mod state;
 mod step_size;
@@ -39,6 +40,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     material::register(m)?;
     mesh::register(m)?;
     potentials::register(m)?;
+    rollout::register(m)?;
     simulator::register(m)?;
     stiffness::register(m)?;
     step_size::register(m)?;

@@ -6,17 +6,18 @@
 use diffipc::mesh::Plane;
 use diffipc::scalar::Derivatives as CoreDerivatives;
 use diffipc::sim::{BarrierStiffness, Simulator as CoreSimulator, SolverOptions, StepDiagnostics};
-use numpy::{PyArray1, PyArray2, PyArrayMethods};
+use numpy::{PyArray1, PyArray2};
 use pyo3::IntoPyObjectExt;
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyTuple};
+use pyo3::types::{PyDict, PyList, PyTuple};
 
 use crate::arrays::positions_to_numpy;
 use crate::candidates::BroadPhaseMethod;
 use crate::convert::IntoPy;
 use crate::material::Material;
 use crate::potentials::Derivatives;
+use crate::rollout::{Rollout, read_frames};
 use crate::tet_mesh::TetrahedralMesh;
 
 /// A count argument (>= 1), as a ValueError naming it otherwise.
@@ -90,8 +91,10 @@ fn read_planes(planes: Option<Vec<(Vec<f64>, Vec<f64>)>>) -> PyResult<Vec<Plane>
 /// fails (RuntimeError, state kept); `dmin` (>= 0) the thickness; `lagged_iterations` (>= 1)
 /// how often the friction is re-lagged per step; `derivatives` "handwritten" or "autodiff";
 /// `planes` more half-space obstacles as (origin, normal) pairs, the normal pointing to the
-/// free side; `broad_phase_method` of collisions and CCD. A value out of range raises
-/// ValueError naming it.
+/// free side; `broad_phase_method` of collisions and CCD; `polish_steps` (>= 0) Newton steps
+/// with the exact Hessian after each solve converged (projected Newton converges only
+/// linearly; these make the solution accurate to rounding, for finite-difference checks of
+/// rollout gradients). A value out of range raises ValueError naming it.
 #[pyclass(module = "diffipc", frozen)]
 pub struct IPCImplicitEulerSolver {
     pub(crate) options: SolverOptions,
@@ -107,7 +110,7 @@ impl IPCImplicitEulerSolver {
         dt = 0.01, gravity = None, dhat = 1e-3, barrier_stiffness = None, friction_mu = 0.0, epsv = 1e-3,
         ground_height = None, newton_tolerance = 1e-5, max_newton_iterations = 100, dmin = 0.0,
         lagged_iterations = 1, derivatives = None, planes = None,
-        broad_phase_method = BroadPhaseMethod::HASH_GRID, max_line_search_steps = 40
+        broad_phase_method = BroadPhaseMethod::HASH_GRID, max_line_search_steps = 40, polish_steps = 0
     ))]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -126,6 +129,7 @@ impl IPCImplicitEulerSolver {
         planes: Option<Vec<(Vec<f64>, Vec<f64>)>>,
         broad_phase_method: BroadPhaseMethod,
         max_line_search_steps: i64,
+        polish_steps: i64,
     ) -> PyResult<Self> {
         let options = SolverOptions {
             dt,
@@ -142,6 +146,8 @@ impl IPCImplicitEulerSolver {
             newton_tolerance,
             max_newton_iterations: count("max_newton_iterations", max_newton_iterations)?,
             max_line_search_steps: count("max_line_search_steps", max_line_search_steps)?,
+            polish_steps: usize::try_from(polish_steps)
+                .map_err(|_| PyValueError::new_err(format!("polish_steps: must be >= 0, got {polish_steps}")))?,
             derivatives: read_derivatives(derivatives)?,
             broad_phase: broad_phase_method.into(),
         };
@@ -228,6 +234,13 @@ impl IPCImplicitEulerSolver {
         self.options.max_line_search_steps
     }
 
+    /// Exact-Hessian Newton steps after each solve converged (0: none); they make solutions
+    /// accurate to rounding, for finite differences of rollouts.
+    #[getter]
+    fn polish_steps(&self) -> usize {
+        self.options.polish_steps
+    }
+
     /// The thickness (m).
     #[getter]
     fn dmin(&self) -> f64 {
@@ -283,6 +296,7 @@ impl IPCImplicitEulerSolver {
                 this.planes().into_bound_py_any(py)?,
                 this.broad_phase_method.into_bound_py_any(py)?,
                 this.max_line_search_steps().into_bound_py_any(py)?,
+                this.polish_steps().into_bound_py_any(py)?,
             ],
         )?;
         Ok((slf.get_type().into_any(), args))
@@ -302,7 +316,7 @@ impl IPCImplicitEulerSolver {
         format!(
             "IPCImplicitEulerSolver(dt={:?}, gravity={:?}, dhat={:?}, barrier_stiffness={kappa}, friction_mu={:?}, \
              epsv={:?}, ground_height={ground}, newton_tolerance={:?}, max_newton_iterations={}, dmin={:?}, \
-             lagged_iterations={}, derivatives={:?}, planes={:?}, broad_phase_method={:?})",
+             lagged_iterations={}, derivatives={:?}, planes={:?}, broad_phase_method={:?}, polish_steps={})",
             o.dt,
             o.gravity,
             o.dhat,
@@ -315,12 +329,13 @@ impl IPCImplicitEulerSolver {
             self.derivatives(),
             self.planes(),
             self.broad_phase_method,
+            o.polish_steps,
         )
     }
 }
 
 /// A step's diagnostics as a dict.
-fn diagnostics_dict<'py>(py: Python<'py>, d: &StepDiagnostics) -> PyResult<Bound<'py, PyDict>> {
+pub(crate) fn diagnostics_dict<'py>(py: Python<'py>, d: &StepDiagnostics) -> PyResult<Bound<'py, PyDict>> {
     let dict = PyDict::new(py);
     dict.set_item("newton_iterations", d.newton_iterations)?;
     dict.set_item("line_search_steps", d.line_search_steps)?;
@@ -346,7 +361,7 @@ fn diagnostics_dict<'py>(py: Python<'py>, d: &StepDiagnostics) -> PyResult<Bound
 /// state as it was.
 #[pyclass(module = "diffipc")]
 pub struct Simulator {
-    inner: CoreSimulator,
+    pub(crate) inner: CoreSimulator,
     mesh: Py<TetrahedralMesh>,
     material: Py<Material>,
     solver: Py<IPCImplicitEulerSolver>,
@@ -383,7 +398,7 @@ impl Simulator {
 impl Simulator {
     #[new]
     #[pyo3(signature = (mesh, material, solver, density = 1000.0))]
-    fn new(
+    pub(crate) fn new(
         py: Python<'_>,
         mesh: &Bound<'_, TetrahedralMesh>,
         material: &Bound<'_, PyAny>,
@@ -434,23 +449,32 @@ impl Simulator {
         diagnostics_dict(py, &d)
     }
 
-    /// Takes `num_steps` steps, each with the GIL released, and returns a dict: `positions`
-    /// and `velocities` (num_steps + 1, N, 3), entry 0 the state before the first step, and
-    /// `diagnostics` (a list of `step()` dicts). `progress`: show a tqdm bar (if tqdm is
-    /// installed; None: when num_steps >= 100 and stderr is a terminal). `frames`: a format
+    /// Takes `num_steps` steps, each with the GIL released, and returns a `diffipc.Rollout`:
+    /// `positions` and `velocities` (num_steps + 1, N, 3), entry 0 the state before the first
+    /// step, `diagnostics` (a list of `step()` dicts) and `backward(...)`, the adjoint
+    /// gradient of a loss over the trajectory. `forces`: None (the held `external_forces`
+    /// every step) or (num_steps, N, 3) external forces per step (the controls of a trajectory
+    /// optimisation; the held forces stay as they were). `progress`: show a tqdm bar (if tqdm
+    /// is installed; None: when num_steps >= 100 and stderr is a terminal). `frames`: a format
     /// string such as "out/frame_{:04d}.ply" or ".obj"; the boundary surface of every state
     /// (0 to num_steps) is written there. A step that fails raises RuntimeError; the
     /// simulation then holds the last good state.
-    #[pyo3(signature = (num_steps, progress = None, frames = None))]
-    fn rollout<'py>(
+    #[pyo3(signature = (num_steps, forces = None, progress = None, frames = None))]
+    fn rollout(
         &mut self,
-        py: Python<'py>,
+        py: Python<'_>,
         num_steps: i64,
+        forces: Option<&Bound<'_, PyAny>>,
         progress: Option<bool>,
         frames: Option<String>,
-    ) -> PyResult<Bound<'py, PyDict>> {
+    ) -> PyResult<Rollout> {
         let num_steps = usize::try_from(num_steps)
             .map_err(|_| PyValueError::new_err(format!("num_steps: must be >= 0, got {num_steps}")))?;
+        let n = self.inner.mesh().num_vertices();
+        let forces = match forces {
+            Some(f) if !f.is_none() => read_frames("forces", f, num_steps, n)?,
+            _ => vec![self.inner.external_forces().to_vec(); num_steps],
+        };
         let helpers = py.import("diffipc._frames")?;
         let bar = helpers.call_method1("progress_bar", (num_steps, progress))?;
         let writer = match &frames {
@@ -460,22 +484,16 @@ impl Simulator {
             }
             None => None,
         };
-        let ndof = self.inner.positions().len();
-        let mut x = Vec::with_capacity(ndof * (num_steps + 1));
-        let mut v = Vec::with_capacity(ndof * (num_steps + 1));
-        let mut diagnostics = Vec::with_capacity(num_steps);
-        x.extend_from_slice(self.inner.positions());
-        v.extend_from_slice(self.inner.velocities());
+        let mut rollout = self.inner.empty_rollout();
+        let diagnostics = PyList::empty(py);
         let result = (|| -> PyResult<()> {
             if let Some(w) = &writer {
                 w.call1((0, positions_to_numpy(py, self.inner.positions(), 3)?))?;
             }
-            for t in 0..num_steps {
-                let inner = &mut self.inner;
-                let d = py.detach(|| inner.step()).py()?;
-                x.extend_from_slice(self.inner.positions());
-                v.extend_from_slice(self.inner.velocities());
-                diagnostics.push(diagnostics_dict(py, &d)?);
+            for (t, f) in forces.iter().enumerate() {
+                let (inner, record) = (&mut self.inner, &mut rollout);
+                let d = py.detach(|| inner.extend_rollout(record, f)).py()?;
+                diagnostics.append(diagnostics_dict(py, &d)?)?;
                 if let Some(w) = &writer {
                     w.call1((t + 1, positions_to_numpy(py, self.inner.positions(), 3)?))?;
                 }
@@ -489,12 +507,20 @@ impl Simulator {
             bar.call_method0("close")?;
         }
         result?;
-        let n = ndof / 3;
-        let out = PyDict::new(py);
-        out.set_item("positions", PyArray1::from_vec(py, x).reshape([num_steps + 1, n, 3])?)?;
-        out.set_item("velocities", PyArray1::from_vec(py, v).reshape([num_steps + 1, n, 3])?)?;
-        out.set_item("diagnostics", diagnostics)?;
-        Ok(out)
+        let parts = (
+            self.mesh.clone_ref(py),
+            self.material.clone_ref(py),
+            self.solver.clone_ref(py),
+            self.inner.density(),
+            self.inner.fixed_vertices(),
+        )
+            .into_pyobject(py)?;
+        Ok(Rollout {
+            inner: rollout,
+            diagnostics: diagnostics.unbind(),
+            global_material: self.inner.elasticity().parameters().is_global(),
+            parts: parts.unbind(),
+        })
     }
 
     /// The positions (N, 3); setting them checks them (shape, finite, no inverted element, no
@@ -550,7 +576,7 @@ impl Simulator {
     }
 
     /// Fixes `indices` (vertex ids) where they are now; their velocity is zero from now on.
-    fn fix_vertices(&mut self, indices: Vec<i64>) -> PyResult<()> {
+    pub(crate) fn fix_vertices(&mut self, indices: Vec<i64>) -> PyResult<()> {
         let ids = indices
             .iter()
             .enumerate()

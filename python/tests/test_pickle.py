@@ -50,6 +50,14 @@ def surface_of_full_mesh():
     return diffipc.CollisionMesh.build_from_full_mesh(V, diffipc.edges(F), F)
 
 
+def rollout():
+    """A rollout of a cube onto the ground with friction, one vertex fixed, re-lagged twice."""
+    solver = diffipc.IPCImplicitEulerSolver(ground_height=-0.0505, friction_mu=0.3, lagged_iterations=2)
+    sim = diffipc.Simulator(_core.TetrahedralMesh.create_cube(2, 0.1), _core.NeoHookean(1e5, 0.4), solver)
+    sim.fix_vertices([0])
+    return sim.rollout(2, forces=np.ones((2, 27, 3)))
+
+
 def simulator():
     """A simulation of a small cube above the ground after two steps, one vertex fixed."""
     solver = diffipc.IPCImplicitEulerSolver(ground_height=-0.052)
@@ -106,6 +114,7 @@ def instances(scene):
                                                                   ground_height=-1.0, derivatives="autodiff",
                                                                   planes=[([1, 0, 0], [-1, 0, 0])])],
         "Simulator": [simulator()],
+        "Rollout": [rollout()],
     }
     for name in ("ClampedLogBarrier", "NormalizedClampedLogBarrier", "ClampedLogSqBarrier", "CubicBarrier",
                  "TwoStageBarrier"):

@@ -14,6 +14,6 @@ pub mod vertex_repulsion;
 
 pub use elasticity::{ElasticParameters, ElasticPotential, ParameterGradient, ParameterJacobian};
 pub use material::{Lame, Material, MaterialModel};
-pub use solver::{BarrierStiffness, Simulator, SolverOptions, StepDiagnostics, Trajectory};
+pub use solver::{BarrierStiffness, Gradients, Rollout, Simulator, SolverOptions, StepDiagnostics, StepRecordData};
 pub use tet_mesh::{BoundarySurface, TetMesh};
 pub use vertex_repulsion::{PairRepulsion, RepulsionPair, VertexRepulsion};

@@ -1,4 +1,4 @@
-//! What a step reports, and a rollout's record.
+//! What a step reports.
 
 /// Per-step diagnostics of [`super::Simulator::step`].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -24,16 +24,4 @@ pub struct StepDiagnostics {
     pub time: f64,
     /// The wall-clock time the step took (s).
     pub seconds: f64,
-}
-
-/// The record of [`super::Simulator::rollout`]: `positions[0]` and `velocities[0]` are the
-/// state before the first step, entry `t + 1` the state after step `t`.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Trajectory {
-    /// Flat row-major positions, one vector per state.
-    pub positions: Vec<Vec<f64>>,
-    /// Flat row-major velocities, one vector per state.
-    pub velocities: Vec<Vec<f64>>,
-    /// One entry per step.
-    pub diagnostics: Vec<StepDiagnostics>,
 }

@@ -106,9 +106,10 @@ impl IncrementalPotential<'_> {
     }
 
     /// $\nabla^2 E$ at `at` with every local Hessian (element, barrier, friction) projected to
-    /// PSD, full and sparse; positive definite since the masses are positive.
-    pub(crate) fn hessian(&self, at: &Iterate) -> Result<SparseColMat<usize, f64>> {
-        let (h, psd) = (self.options.dt, PSDProjectionMethod::Clamp);
+    /// PSD by `psd`, full and sparse (both triangles); positive definite when projected, since
+    /// the masses are positive. Unprojected it is the exact Hessian the adjoint needs.
+    pub(crate) fn hessian(&self, at: &Iterate, psd: PSDProjectionMethod) -> Result<SparseColMat<usize, f64>> {
+        let h = self.options.dt;
         let mut elastic = self.elasticity.hessian(self.mesh, &at.x, psd)?;
         elastic.val_mut().iter_mut().for_each(|v| *v *= h * h);
         let ndof = self.mesh.ndof();

@@ -28,8 +28,10 @@ mod incremental_potential;
 mod linear_solver;
 mod options;
 mod planes;
+mod rollout;
 mod simulator;
 
-pub use diagnostics::{StepDiagnostics, Trajectory};
+pub use diagnostics::StepDiagnostics;
 pub use options::{BarrierStiffness, SolverOptions};
+pub use rollout::{Gradients, Rollout, StepRecordData};
 pub use simulator::Simulator;

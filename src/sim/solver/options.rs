@@ -54,6 +54,13 @@ pub struct SolverOptions {
     pub max_newton_iterations: usize,
     /// Halvings of the line search before the step fails.
     pub max_line_search_steps: usize,
+    /// Newton steps with the exact (unprojected) Hessian after each solve has converged: up to
+    /// this many, each taken only when that Hessian is positive definite, the full step is
+    /// collision free and the energy does not rise above its rounding. Newton with projected
+    /// Hessians converges only linearly where a projection clipped; these steps converge
+    /// quadratically, making the solution (and finite differences of rollouts) accurate to
+    /// rounding at about the cost of one Newton iteration each. 0 (the default) turns them off.
+    pub polish_steps: usize,
     /// Handwritten or autodiff derivatives for elasticity, barrier and friction.
     pub derivatives: Derivatives,
     /// The broad phase of collision sets and CCD.
@@ -74,6 +81,7 @@ impl Default for SolverOptions {
             newton_tolerance: 1e-5,
             max_newton_iterations: 100,
             max_line_search_steps: 40,
+            polish_steps: 0,
             derivatives: Derivatives::Handwritten,
             broad_phase: BroadPhaseMethod::default(),
         }

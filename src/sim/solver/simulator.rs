@@ -1,17 +1,20 @@
 //! The simulator: state, set-up checks, and the Newton solve of each step.
 
+use std::sync::Arc;
 use std::time::Instant;
 
 use super::incremental_potential::{IncrementalPotential, Iterate};
 use super::linear_solver::CholeskySolver;
 use super::planes::{first_vertex_too_close, plane_step_bound};
-use super::{BarrierStiffness, SolverOptions, StepDiagnostics, Trajectory};
+use super::rollout::{Rollout, StepRecord};
+use super::{BarrierStiffness, SolverOptions, StepDiagnostics};
 use crate::barrier::BarrierKind;
 use crate::ccd::{TightInclusionCcd, compute_collision_free_stepsize_assuming_intersection_free};
 use crate::collisions::Collisions;
 use crate::error::{Error, Result, check_finite, check_positive};
 use crate::friction::{FrictionCollisions, FrictionPotential};
 use crate::intersections::has_intersections;
+use crate::linalg::PSDProjectionMethod;
 use crate::mesh::{CollisionMesh, Plane, world_bbox_diagonal_length};
 use crate::potentials::BarrierPotential;
 use crate::sim::{ElasticPotential, TetMesh};
@@ -36,27 +39,77 @@ const DHAT_EPSILON_SCALE: f64 = 1e-9;
 /// let mesh = TetMesh::cube(2, 0.1)?;
 /// let elasticity = ElasticPotential::new(&Material::neo_hookean(1e5, 0.4)?);
 /// let mut sim = Simulator::new(mesh, elasticity, 1000.0, SolverOptions::default())?.with_ground(-0.051)?;
-/// let trajectory = sim.rollout(5)?;
-/// assert_eq!(trajectory.positions.len(), 6);
-/// assert!(trajectory.diagnostics.iter().all(|d| d.newton_iterations >= 1));
+/// let rollout = sim.rollout(5)?;
+/// assert_eq!(rollout.positions.len(), 6);
+/// assert!(rollout.diagnostics.iter().all(|d| d.newton_iterations >= 1));
 /// # Ok::<(), diffipc::Error>(())
 /// ```
 pub struct Simulator {
-    mesh: TetMesh,
-    collision_mesh: CollisionMesh,
-    elasticity: ElasticPotential,
-    density: f64,
-    masses: Vec<f64>,
-    options: SolverOptions,
+    model: Arc<Model>,
     x: Vec<f64>,
     v: Vec<f64>,
-    /// `free[k]` is false for the coordinates of fixed vertices.
-    free: Vec<bool>,
     external_forces: Vec<f64>,
     kappa: Option<f64>,
     time: f64,
     steps: usize,
     linear_solver: CholeskySolver,
+}
+
+/// What a simulation is of, apart from its state: shared, copy on write, with the rollouts
+/// recorded from it (a rollout's backward pass needs the model it ran).
+#[derive(Clone, Debug)]
+pub(crate) struct Model {
+    pub(crate) mesh: TetMesh,
+    pub(crate) collision_mesh: CollisionMesh,
+    pub(crate) elasticity: ElasticPotential,
+    pub(crate) density: f64,
+    pub(crate) masses: Vec<f64>,
+    pub(crate) options: SolverOptions,
+    /// `free[k]` is false for the coordinates of fixed vertices.
+    pub(crate) free: Vec<bool>,
+}
+
+impl Model {
+    /// The incremental potential of the step from positions `x_t` and velocities `v_t` under
+    /// the external forces `forces` (N), its barrier of stiffness 1 and without friction.
+    pub(crate) fn problem(&self, x_t: &[f64], v_t: &[f64], forces: &[f64]) -> Result<IncrementalPotential<'_>> {
+        let o = &self.options;
+        let h = o.dt;
+        let mut x_hat = x_t.to_vec();
+        for (k, hat) in x_hat.iter_mut().enumerate() {
+            if self.free[k] {
+                *hat += h * v_t[k] + h * h * (o.gravity[k % 3] + forces[k] / self.masses[k / 3]);
+            }
+        }
+        Ok(IncrementalPotential {
+            mesh: &self.mesh,
+            collision_mesh: &self.collision_mesh,
+            elasticity: &self.elasticity,
+            masses: &self.masses,
+            options: o,
+            collision_x_t: self.collision_mesh.vertices(x_t)?,
+            x_hat,
+            barrier: BarrierPotential::new(o.dhat)?.with_derivatives(o.derivatives),
+            friction: None,
+        })
+    }
+
+    /// The friction lagged at `at` with barrier stiffness `kappa` and coefficient `mu`
+    /// (`None` without contacts there).
+    pub(crate) fn lagged_friction(
+        &self,
+        at: &Iterate,
+        kappa: f64,
+        mu: f64,
+    ) -> Result<Option<(FrictionCollisions, FrictionPotential)>> {
+        if at.collisions.is_empty() {
+            return Ok(None);
+        }
+        let o = &self.options;
+        let collisions =
+            FrictionCollisions::build(&self.collision_mesh, &at.collision_x, &at.collisions, o.dhat, kappa, mu)?;
+        Ok(Some((collisions, FrictionPotential::new(o.epsv)?.with_derivatives(o.derivatives))))
+    }
 }
 
 impl Simulator {
@@ -73,15 +126,17 @@ impl Simulator {
         let ndof = mesh.ndof();
         let elasticity = elasticity.with_derivatives(options.derivatives);
         let sim = Self {
-            mesh,
-            collision_mesh,
-            elasticity,
-            density,
-            masses,
-            options,
+            model: Arc::new(Model {
+                mesh,
+                collision_mesh,
+                elasticity,
+                density,
+                masses,
+                options,
+                free: vec![true; ndof],
+            }),
             v: vec![0.0; ndof],
             x,
-            free: vec![true; ndof],
             external_forces: vec![0.0; ndof],
             kappa: None,
             time: 0.0,
@@ -95,7 +150,7 @@ impl Simulator {
     /// This simulation with the half-space obstacle `plane` (its normal points to the free
     /// side); fails if a boundary vertex is not above it (farther than `dmin`).
     pub fn with_plane(mut self, plane: Plane) -> Result<Self> {
-        self.collision_mesh.add_plane(plane)?;
+        Arc::make_mut(&mut self.model).collision_mesh.add_plane(plane)?;
         self.check_state(&self.x)?;
         Ok(self)
     }
@@ -107,14 +162,15 @@ impl Simulator {
 
     /// Fixes `vertices` where they are now: their velocity is zero from now on.
     pub fn fix_vertices(&mut self, vertices: &[usize]) -> Result<()> {
-        let n = self.mesh.num_vertices();
+        let n = self.model.mesh.num_vertices();
         for (i, &v) in vertices.iter().enumerate() {
             if v >= n {
                 return Err(Error::IndexOutOfRange { name: "fixed_vertices".into(), index: i, value: v, len: n });
             }
         }
+        let model = Arc::make_mut(&mut self.model);
         for &v in vertices {
-            self.free[3 * v..3 * v + 3].fill(false);
+            model.free[3 * v..3 * v + 3].fill(false);
             self.v[3 * v..3 * v + 3].fill(0.0);
         }
         Ok(())
@@ -122,18 +178,18 @@ impl Simulator {
 
     /// The vertices held fixed.
     pub fn fixed_vertices(&self) -> Vec<usize> {
-        (0..self.mesh.num_vertices()).filter(|&v| !self.free[3 * v]).collect()
+        (0..self.model.mesh.num_vertices()).filter(|&v| !self.model.free[3 * v]).collect()
     }
 
     /// Sets the positions and velocities (flat row-major, `3 * num_vertices` each); fails,
     /// changing nothing, on a wrong length, a non-finite value or an intersecting state.
     pub fn set_state(&mut self, x: &[f64], v: &[f64]) -> Result<()> {
-        self.mesh.check_positions("positions", x)?;
-        self.mesh.check_positions("velocities", v)?;
+        self.model.mesh.check_positions("positions", x)?;
+        self.model.mesh.check_positions("velocities", v)?;
         self.check_state(x)?;
         self.x = x.to_vec();
         self.v = v.to_vec();
-        for (v, &free) in self.v.iter_mut().zip(&self.free) {
+        for (v, &free) in self.v.iter_mut().zip(&self.model.free) {
             if !free {
                 *v = 0.0;
             }
@@ -143,7 +199,7 @@ impl Simulator {
 
     /// Sets the external force on every vertex (N, flat row-major), held over the next steps.
     pub fn set_external_forces(&mut self, forces: &[f64]) -> Result<()> {
-        self.mesh.check_positions("external_forces", forces)?;
+        self.model.mesh.check_positions("external_forces", forces)?;
         self.external_forces = forces.to_vec();
         Ok(())
     }
@@ -179,7 +235,7 @@ impl Simulator {
         }
         self.time = time;
         self.steps = num_steps;
-        if let BarrierStiffness::Adaptive { .. } = self.options.barrier_stiffness {
+        if let BarrierStiffness::Adaptive { .. } = self.model.options.barrier_stiffness {
             self.kappa = barrier_stiffness;
         }
         Ok(())
@@ -192,7 +248,7 @@ impl Simulator {
 
     /// The barrier stiffness of the last step (`None` before the first adaptive step).
     pub fn barrier_stiffness(&self) -> Option<f64> {
-        match self.options.barrier_stiffness {
+        match self.model.options.barrier_stiffness {
             BarrierStiffness::Fixed(kappa) => Some(kappa),
             BarrierStiffness::Adaptive { .. } => self.kappa,
         }
@@ -200,40 +256,40 @@ impl Simulator {
 
     /// The mesh.
     pub fn mesh(&self) -> &TetMesh {
-        &self.mesh
+        &self.model.mesh
     }
 
     /// The collision mesh (the boundary surface, with the obstacles as planes).
     pub fn collision_mesh(&self) -> &CollisionMesh {
-        &self.collision_mesh
+        &self.model.collision_mesh
     }
 
     /// The elastic energy.
     pub fn elasticity(&self) -> &ElasticPotential {
-        &self.elasticity
+        &self.model.elasticity
     }
 
     /// The density (kg/m³).
     pub fn density(&self) -> f64 {
-        self.density
+        self.model.density
     }
 
     /// The lumped mass of every vertex (kg).
     pub fn masses(&self) -> &[f64] {
-        &self.masses
+        &self.model.masses
     }
 
     /// The settings.
     pub fn options(&self) -> &SolverOptions {
-        &self.options
+        &self.model.options
     }
 
     /// The mechanical energy at the current state (J): kinetic, elastic, and gravitational
     /// potential relative to the origin ($-m\, g \cdot x$).
     pub fn mechanical_energy(&self) -> Result<f64> {
-        let g = self.options.gravity;
-        let mut total = self.elasticity.value(&self.mesh, &self.x)?;
-        for ((x, v), m) in self.x.chunks_exact(3).zip(self.v.chunks_exact(3)).zip(&self.masses) {
+        let g = self.model.options.gravity;
+        let mut total = self.model.elasticity.value(&self.model.mesh, &self.x)?;
+        for ((x, v), m) in self.x.chunks_exact(3).zip(self.v.chunks_exact(3)).zip(&self.model.masses) {
             total += 0.5 * m * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
             total -= m * (g[0] * x[0] + g[1] * x[1] + g[2] * x[2]);
         }
@@ -245,33 +301,36 @@ impl Simulator {
     /// vertex farther than `dmin` above every plane.
     fn check_state(&self, x: &[f64]) -> Result<()> {
         check_finite("positions", x)?;
-        if !self.elasticity.value(&self.mesh, x)?.is_finite() {
+        if !self.model.elasticity.value(&self.model.mesh, x)?.is_finite() {
             return Err(Error::OutOfRange {
                 name: "positions".into(),
                 reason: "an element is inverted or degenerate (the Neo-Hookean energy is infinite)".into(),
             });
         }
-        let collision_x = self.collision_mesh.vertices(x)?;
-        if let Some((v, k, h)) = first_vertex_too_close(&self.collision_mesh, &collision_x, self.options.dmin) {
+        let collision_x = self.model.collision_mesh.vertices(x)?;
+        if let Some((v, k, h)) =
+            first_vertex_too_close(&self.model.collision_mesh, &collision_x, self.model.options.dmin)
+        {
             return Err(Error::OutOfRange {
                 name: "positions".into(),
                 reason: format!(
                     "vertex {} is {h} above obstacle plane {k}; the start must lie above every plane (farther than dmin = {})",
-                    self.collision_mesh.to_full_vertex_id(v),
-                    self.options.dmin
+                    self.model.collision_mesh.to_full_vertex_id(v),
+                    self.model.options.dmin
                 ),
             });
         }
-        if has_intersections(&self.collision_mesh, &collision_x, self.options.broad_phase)? {
+        if has_intersections(&self.model.collision_mesh, &collision_x, self.model.options.broad_phase)? {
             return Err(Error::OutOfRange {
                 name: "positions".into(),
                 reason: "the boundary surface intersects itself; a simulation must start intersection free".into(),
             });
         }
-        if self.options.dmin > 0.0 {
-            let o = &self.options;
-            let collisions = Collisions::build(&self.collision_mesh, &collision_x, o.dhat, o.dmin, o.broad_phase)?;
-            let distance = collisions.compute_minimum_distance(&self.collision_mesh, &collision_x)?.sqrt();
+        if self.model.options.dmin > 0.0 {
+            let o = &self.model.options;
+            let collisions =
+                Collisions::build(&self.model.collision_mesh, &collision_x, o.dhat, o.dmin, o.broad_phase)?;
+            let distance = collisions.compute_minimum_distance(&self.model.collision_mesh, &collision_x)?.sqrt();
             if distance <= o.dmin {
                 return Err(Error::OutOfRange {
                     name: "positions".into(),
@@ -282,82 +341,114 @@ impl Simulator {
         Ok(())
     }
 
-    /// Takes `n` steps; the trajectory holds the state before the first step and after each.
-    /// A step that fails is an error naming it; the simulation then holds the last good state.
-    pub fn rollout(&mut self, n: usize) -> Result<Trajectory> {
-        let mut trajectory = Trajectory {
+    /// Takes `n` steps under the held external forces; the rollout holds the state before the
+    /// first step and after each, and what [`Rollout::backward`] needs. A step that fails is an
+    /// error naming it; the simulation then holds the last good state.
+    pub fn rollout(&mut self, n: usize) -> Result<Rollout> {
+        let forces = vec![self.external_forces.clone(); n];
+        self.rollout_with_forces(&forces)
+    }
+
+    /// Takes one step per entry of `forces`, step `t` under the external forces `forces[t]`
+    /// (N, flat row-major; the controls of a trajectory optimisation). The held external
+    /// forces are unchanged after. Fails before any step on a force of the wrong length or
+    /// not finite.
+    pub fn rollout_with_forces(&mut self, forces: &[Vec<f64>]) -> Result<Rollout> {
+        for (t, f) in forces.iter().enumerate() {
+            self.model.mesh.check_positions(&format!("external_forces[{t}]"), f)?;
+        }
+        let mut rollout = self.empty_rollout();
+        for f in forces {
+            self.extend_rollout(&mut rollout, f)?;
+        }
+        Ok(rollout)
+    }
+
+    /// The model (everything but the state), shared with the rollouts recorded from it.
+    pub(crate) fn shared_model(&self) -> Arc<Model> {
+        Arc::clone(&self.model)
+    }
+
+    /// A rollout of no steps from the current state, to grow by [`Self::extend_rollout`] (a
+    /// caller stepping with progress reports in between).
+    pub fn empty_rollout(&self) -> Rollout {
+        Rollout {
             positions: vec![self.x.clone()],
             velocities: vec![self.v.clone()],
-            diagnostics: Vec::with_capacity(n),
-        };
-        for _ in 0..n {
-            let diagnostics = self.step()?;
-            trajectory.positions.push(self.x.clone());
-            trajectory.velocities.push(self.v.clone());
-            trajectory.diagnostics.push(diagnostics);
+            diagnostics: Vec::new(),
+            external_forces: Vec::new(),
+            records: Vec::new(),
+            model: Arc::clone(&self.model),
         }
-        Ok(trajectory)
+    }
+
+    /// Takes one step under the external forces `forces` (N, flat row-major; the held
+    /// external forces are unchanged) and appends it to `rollout`, which must end in this
+    /// simulation's current state (built by [`Self::empty_rollout`] and extended since).
+    pub fn extend_rollout(&mut self, rollout: &mut Rollout, forces: &[f64]) -> Result<StepDiagnostics> {
+        self.model.mesh.check_positions("external_forces", forces)?;
+        let current = rollout.positions.last().is_some_and(|x| x == &self.x)
+            && rollout.velocities.last().is_some_and(|v| v == &self.v);
+        if !Arc::ptr_eq(&rollout.model, &self.model) || !current {
+            return Err(Error::OutOfRange {
+                name: "rollout".into(),
+                reason: "does not end in this simulation's current state (a rollout grows only from the \
+                         simulation that began it, step after step)"
+                    .into(),
+            });
+        }
+        let held = std::mem::replace(&mut self.external_forces, forces.to_vec());
+        let result = self.advance();
+        self.external_forces = held;
+        let (diagnostics, record) = result?;
+        rollout.positions.push(self.x.clone());
+        rollout.velocities.push(self.v.clone());
+        rollout.diagnostics.push(diagnostics);
+        rollout.external_forces.push(forces.to_vec());
+        rollout.records.push(record);
+        Ok(diagnostics)
     }
 
     /// Advances one time step; on failure the state is unchanged.
     pub fn step(&mut self) -> Result<StepDiagnostics> {
+        self.advance().map(|(diagnostics, _)| diagnostics)
+    }
+
+    /// One step, with what its backward pass needs.
+    fn advance(&mut self) -> Result<(StepDiagnostics, StepRecord)> {
         let start = Instant::now();
-        let o = self.options;
+        let model = Arc::clone(&self.model);
+        let o = model.options;
         let h = o.dt;
         check_finite("positions", &self.x)?;
         check_finite("velocities", &self.v)?;
         let x_t = self.x.clone();
-        let mut x_hat = x_t.clone();
-        for (k, hat) in x_hat.iter_mut().enumerate() {
-            if self.free[k] {
-                *hat += h * self.v[k] + h * h * (o.gravity[k % 3] + self.external_forces[k] / self.masses[k / 3]);
-            }
-        }
-        let collision_x_t = self.collision_mesh.vertices(&x_t)?;
         let bbox_diagonal = world_bbox_diagonal_length(&x_t, 3)?;
-        let derivatives = o.derivatives;
-        let mut problem = IncrementalPotential {
-            mesh: &self.mesh,
-            collision_mesh: &self.collision_mesh,
-            elasticity: &self.elasticity,
-            masses: &self.masses,
-            options: &self.options,
-            collision_x_t,
-            x_hat,
-            barrier: BarrierPotential::new(o.dhat)?.with_derivatives(derivatives),
-            friction: None,
-        };
+        let mut problem = model.problem(&x_t, &self.v, &self.external_forces)?;
         let mut at = problem.iterate(x_t.clone())?;
         let (mut kappa, kappa_max) = self.step_stiffness(&problem, &at, bbox_diagonal)?;
         problem.barrier = problem.barrier.with_stiffness(kappa);
 
-        let what = || format!("step {} (t = {})", self.steps + 1, self.time);
+        let (steps, time) = (self.steps, self.time);
+        let what = move || format!("step {} (t = {time})", steps + 1);
         let mut diagnostics = StepDiagnostics::default();
-        let mut prev_min_distance = at.collisions.compute_minimum_distance(&self.collision_mesh, &at.collision_x)?;
-        for _ in 0..o.lagged_iterations {
-            problem.friction = if o.friction_mu > 0.0 && !at.collisions.is_empty() {
-                let collisions = FrictionCollisions::build(
-                    &self.collision_mesh,
-                    &at.collision_x,
-                    &at.collisions,
-                    o.dhat,
-                    kappa,
-                    o.friction_mu,
-                )?;
-                Some((collisions, FrictionPotential::new(o.epsv)?.with_derivatives(derivatives)))
-            } else {
-                None
-            };
+        let mut record = StepRecord { barrier_stiffness: kappa, friction_stiffness: kappa, lag: None };
+        let mut prev_min_distance = at.collisions.compute_minimum_distance(&model.collision_mesh, &at.collision_x)?;
+        for lag in 0..o.lagged_iterations {
+            record.friction_stiffness = kappa;
+            record.lag = (lag > 0).then(|| at.x.clone());
+            problem.friction =
+                if o.friction_mu > 0.0 { model.lagged_friction(&at, kappa, o.friction_mu)? } else { None };
             let mut converged = false;
             for _ in 0..o.max_newton_iterations {
                 let mut gradient = problem.gradient(&at)?;
-                for (g, &free) in gradient.iter_mut().zip(&self.free) {
+                for (g, &free) in gradient.iter_mut().zip(&model.free) {
                     if !free {
                         *g = 0.0;
                     }
                 }
-                let mut hessian = problem.hessian(&at)?;
-                fix_dofs(&mut hessian, &self.free);
+                let mut hessian = problem.hessian(&at, PSDProjectionMethod::Clamp)?;
+                fix_dofs(&mut hessian, &model.free);
                 let rhs: Vec<f64> = gradient.iter().map(|g| -g).collect();
                 let direction = self.linear_solver.solve(&hessian, &rhs).ok_or_else(|| Error::NotConverged {
                     what: what(),
@@ -383,7 +474,7 @@ impl Simulator {
                 at = next;
                 diagnostics.newton_iterations += 1;
                 diagnostics.line_search_steps += halvings;
-                let min_distance = at.collisions.compute_minimum_distance(&self.collision_mesh, &at.collision_x)?;
+                let min_distance = at.collisions.compute_minimum_distance(&model.collision_mesh, &at.collision_x)?;
                 if matches!(o.barrier_stiffness, BarrierStiffness::Adaptive { .. }) {
                     kappa = update_barrier_stiffness(
                         prev_min_distance,
@@ -398,7 +489,9 @@ impl Simulator {
                 }
                 prev_min_distance = min_distance;
             }
-            if !converged {
+            if converged {
+                self.polish(&problem, &mut at, bbox_diagonal)?;
+            } else {
                 return Err(Error::NotConverged {
                     what: what(),
                     reason: format!("Newton's method took {} iterations without converging", o.max_newton_iterations),
@@ -410,9 +503,10 @@ impl Simulator {
         diagnostics.barrier_stiffness = kappa;
         diagnostics.num_collisions = at.collisions.len();
         diagnostics.symbolic_factorizations = self.linear_solver.symbolic_factorizations;
+        record.barrier_stiffness = kappa;
         drop(problem);
         for (k, (v, (x, x0))) in self.v.iter_mut().zip(at.x.iter().zip(&x_t)).enumerate() {
-            *v = if self.free[k] { (x - x0) / h } else { 0.0 };
+            *v = if model.free[k] { (x - x0) / h } else { 0.0 };
         }
         self.x = at.x;
         self.kappa = Some(kappa);
@@ -420,24 +514,67 @@ impl Simulator {
         self.steps += 1;
         diagnostics.time = self.time;
         diagnostics.seconds = start.elapsed().as_secs_f64();
-        Ok(diagnostics)
+        Ok((diagnostics, record))
+    }
+
+    /// Up to [`SolverOptions::polish_steps`] exact Newton steps from the converged `at`; stops
+    /// at the first that the exact Hessian, the CCD or the energy refuses.
+    fn polish(&mut self, problem: &IncrementalPotential, at: &mut Iterate, bbox_diagonal: f64) -> Result<()> {
+        let model = Arc::clone(&self.model);
+        let o = &model.options;
+        for _ in 0..o.polish_steps {
+            let mut gradient = problem.gradient(at)?;
+            for (g, &free) in gradient.iter_mut().zip(&model.free) {
+                if !free {
+                    *g = 0.0;
+                }
+            }
+            let mut hessian = problem.hessian(at, PSDProjectionMethod::None)?;
+            fix_dofs(&mut hessian, &model.free);
+            let rhs: Vec<f64> = gradient.iter().map(|g| -g).collect();
+            let Some(direction) = self.linear_solver.solve(&hessian, &rhs) else { break };
+            let step_norm = direction.iter().fold(0.0_f64, |m, d| m.max(d.abs()));
+            if step_norm <= f64::EPSILON * bbox_diagonal {
+                break;
+            }
+            let end: Vec<f64> = at.x.iter().zip(&direction).map(|(x, d)| x + d).collect();
+            let collision_end = model.collision_mesh.vertices(&end)?;
+            let ccd = compute_collision_free_stepsize_assuming_intersection_free(
+                &model.collision_mesh,
+                &at.collision_x,
+                &collision_end,
+                o.broad_phase,
+                o.dmin,
+                &TightInclusionCcd::default(),
+            )?;
+            if ccd.min(plane_step_bound(&model.collision_mesh, &at.collision_x, &collision_end, o.dmin)) < 1.0 {
+                break;
+            }
+            let energy = problem.value(at)?;
+            let next = problem.iterate(end)?;
+            if problem.value(&next)? > energy + ROUND_OFF_DECREMENT * energy.abs() {
+                break;
+            }
+            *at = next;
+        }
+        Ok(())
     }
 
     /// $(\kappa, \kappa_{max})$ for a step: fixed, or adaptive from the step's start `at`.
     fn step_stiffness(&self, problem: &IncrementalPotential, at: &Iterate, bbox_diagonal: f64) -> Result<(f64, f64)> {
-        let min_scale = match self.options.barrier_stiffness {
+        let min_scale = match self.model.options.barrier_stiffness {
             BarrierStiffness::Fixed(kappa) => return Ok((kappa, kappa)),
             BarrierStiffness::Adaptive { min_scale } => min_scale,
         };
-        let o = &self.options;
+        let o = &self.model.options;
         let unit = problem.barrier.with_stiffness(1.0);
-        let grad_barrier = self.collision_mesh.to_full_dof(&unit.gradient(
+        let grad_barrier = self.model.collision_mesh.to_full_dof(&unit.gradient(
             &at.collisions,
-            &self.collision_mesh,
+            &self.model.collision_mesh,
             &at.collision_x,
         )?)?;
         let grad_energy = problem.inertia_elastic_gradient(&at.x)?;
-        let average_mass = self.masses.iter().sum::<f64>() / self.masses.len() as f64;
+        let average_mass = self.model.masses.iter().sum::<f64>() / self.model.masses.len() as f64;
         let (kappa0, kappa_max) = initial_barrier_stiffness(
             bbox_diagonal,
             &BarrierKind::default(),
@@ -460,18 +597,18 @@ impl Simulator {
         energy: f64,
         direction: &[f64],
     ) -> Result<LineSearch> {
-        let o = &self.options;
+        let o = &self.model.options;
         let end: Vec<f64> = at.x.iter().zip(direction).map(|(x, d)| x + d).collect();
-        let collision_end = self.collision_mesh.vertices(&end)?;
+        let collision_end = self.model.collision_mesh.vertices(&end)?;
         let ccd = compute_collision_free_stepsize_assuming_intersection_free(
-            &self.collision_mesh,
+            &self.model.collision_mesh,
             &at.collision_x,
             &collision_end,
             o.broad_phase,
             o.dmin,
             &TightInclusionCcd::default(),
         )?;
-        let mut alpha = ccd.min(plane_step_bound(&self.collision_mesh, &at.collision_x, &collision_end, o.dmin));
+        let mut alpha = ccd.min(plane_step_bound(&self.model.collision_mesh, &at.collision_x, &collision_end, o.dmin));
         for halvings in 0..=o.max_line_search_steps {
             if alpha > 0.0 {
                 let trial: Vec<f64> = at.x.iter().zip(direction).map(|(x, d)| x + alpha * d).collect();
@@ -491,7 +628,8 @@ impl Simulator {
 }
 
 /// The Newton decrement, relative to the energy, below which an iterate counts as converged:
-/// far below any physical change, just above the rounding of sums of many terms.
+/// far below any physical change, just above the rounding of sums of many terms (with their
+/// cancellations). A polishing step may raise the energy by as much.
 const ROUND_OFF_DECREMENT: f64 = 1e-10;
 
 /// How a line search ended.
@@ -504,7 +642,7 @@ enum LineSearch {
 
 /// Replaces the rows and columns of fixed dofs by those of the identity, so their Newton
 /// step is zero (their gradient entries are zeroed by the caller).
-fn fix_dofs(matrix: &mut faer::sparse::SparseColMat<usize, f64>, free: &[bool]) {
+pub(crate) fn fix_dofs(matrix: &mut faer::sparse::SparseColMat<usize, f64>, free: &[bool]) {
     if free.iter().all(|&f| f) {
         return;
     }
