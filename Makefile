@@ -44,6 +44,7 @@ bench: develop-release
 	cargo bench --bench kernels --bench broad_phase
 	$(PY) python/benchmarks/run.py
 	$(PY) python/benchmarks/sim.py
+	$(PY) python/benchmarks/backward.py
 
 # The release wheel, installed into a fresh virtual environment of its own, passes the
 # tutorial test there (run from outside the source tree, so the wheel is what is imported).

@@ -3,8 +3,7 @@
 //!
 //! Step $t$ maps $(x_t, v_t)$ to the minimiser $x_{t+1}$ of its incremental potential, so on
 //! the free dofs $r(x_{t+1}; x_t, v_t, f_t, \theta) = \nabla E = 0$ with
-//! $$r = M(x_{t+1} - x_t - h v_t - h^2 g) - h^2 f_t + h^2 \nabla\Psi(x_{t+1}; E, \nu) + \kappa \nabla B(x_{t+1})
-//!   - F\!\left(x^{lag}, \tfrac{x_{t+1} - x_t}{h}; \mu\right),$$
+//! $$r = M(x_{t+1} - x_t - h v_t - h^2 g) - h^2 f_t + h^2 \nabla\Psi(x_{t+1}; E, \nu) + \kappa \nabla B(x_{t+1}) - F\!\left(x^{lag}, \tfrac{x_{t+1} - x_t}{h}; \mu\right),$$
 //! ($F$ the lagged friction force, $-\nabla_v D$), fixed dofs keep $x_{t+1} = x_t$, and
 //! $v_{t+1} = (x_{t+1} - x_t)/h$. By the implicit function theorem
 //! $\partial x_{t+1}/\partial p = -A^{-1} \partial r/\partial p$ with $A = \partial r/\partial x_{t+1}$,
