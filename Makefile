@@ -37,6 +37,7 @@ test: rust-test py-test
 demo: develop-release
 	cargo run --release --example tutorial
 	cargo run --release --example verify_derivatives
+	$(PY) -m diffipc.verify
 	$(PY) python/examples/distances_and_barriers.py
 	$(PY) python/examples/drop_cube.py
 

@@ -1,6 +1,7 @@
 """Rollout.backward from Python: adjoint gradients against central finite differences of whole
 rollouts on a cube sliding on the ground with friction (fixed barrier stiffness, solves polished
-to rounding), the shapes of what it returns, and malformed input. The Rust tests
+to rounding; the rows of ``python -m diffipc.verify``), the shapes of what it returns, and
+malformed input. The Rust tests
 (tests/rollout_gradients.rs) check every parameter kind on more scenes."""
 
 import numpy as np
@@ -41,39 +42,10 @@ def base():
     return sim, weights, forces, rollout, rollout.backward(dl)
 
 
-def central(run, eps):
-    return (run(eps) - run(-eps)) / (2 * eps)
-
-
-def relative_error(a, b):
-    return abs(a - b) / max(abs(a), abs(b))
-
-
-def test_gradients_match_central_differences(base):
-    sim0, weights, forces, rollout, grads = base
-    rng = np.random.default_rng(3)
-    n = sim0.mesh.num_vertices
-    dv = rng.uniform(-1, 1, (n, 3))
-    df = rng.uniform(-1, 1, forces.shape)
-    x0, v0 = rollout.positions[0], rollout.velocities[0]
-
-    def value(**kwargs):
-        kw = dict(v0=v0, x0=x0)
-        f = kwargs.pop("forces", forces)
-        kw.update(kwargs)
-        return loss_and_grad(make_sim(**kw).rollout(STEPS, forces=f), weights)[0]
-
-    cases = {
-        "initial_velocities": (central(lambda e: value(v0=v0 + e * dv), 1e-6), np.sum(grads["initial_velocities"] * dv)),
-        "external_forces": (central(lambda e: value(forces=forces + e * df), 1e-5),
-                            np.sum(grads["external_forces"] * df)),
-        "youngs_modulus": (central(lambda e: value(youngs_modulus=1e5 + e), 0.1), grads["youngs_modulus"]),
-        "poissons_ratio": (central(lambda e: value(poissons_ratio=0.4 + e), 1e-6), grads["poissons_ratio"]),
-        "density": (central(lambda e: value(density=1000.0 + e), 1e-2), grads["density"]),
-        "friction_mu": (central(lambda e: value(mu=0.3 + e), 1e-6), grads["friction_mu"]),
-    }
-    errors = {k: relative_error(fd, ad) for k, (fd, ad) in cases.items()}
-    assert all(e <= 1e-4 for e in errors.values()), (errors, cases)
+def test_gradients_match_central_differences():
+    # The rows of `python -m diffipc.verify`: every parameter kind on a cube sliding with friction.
+    rows = diffipc.verify._rollout_rows(np.random.default_rng(7))
+    assert len(rows) == 7 and all(error <= tolerance for _, error, tolerance in rows), rows
 
 
 def test_gradient_shapes_and_kinds(base):
