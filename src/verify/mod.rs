@@ -10,12 +10,17 @@
 //! trusted) and times both derivative paths; a [`Report`] collects the rows of many kernels into a
 //! table with a pass/fail verdict against [`Tolerances`]. [`builtin_report`] is the report of
 //! every kernel of the crate (`cargo run --release --example verify_derivatives`).
+//!
+//! [`rollout`] checks the simulator's rollout gradients ([`crate::sim::Rollout::backward`])
+//! against central differences of whole rollouts ([`builtin_rollout_report`]: the example's
+//! second table).
 
 mod best_step;
 mod catalogue;
 mod finite_difference;
 mod kernel_report;
 mod report;
+pub mod rollout;
 pub mod samples;
 mod tolerances;
 
@@ -24,6 +29,10 @@ pub use catalogue::builtin_report;
 pub use finite_difference::{finite_difference_gradient, finite_difference_hessian};
 pub use kernel_report::KernelReport;
 pub use report::Report;
+pub use rollout::{
+    RolloutGradientCheck, RolloutInputs, RolloutParameter, RolloutReport, RolloutScene, builtin_rollout_report,
+    check_rollout_gradients,
+};
 pub use samples::Sample;
 pub use tolerances::Tolerances;
 
