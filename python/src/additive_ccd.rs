@@ -9,12 +9,30 @@ use crate::arrays::Points;
 use crate::ccd::answer;
 use crate::convert::IntoPy;
 
-/// `max_iterations` as IPC Toolkit takes it: a positive count, or -1 for no limit.
-fn iterations(max_iterations: i64) -> PyResult<usize> {
-    match max_iterations {
-        -1 => Ok(usize::MAX),
-        n if n >= 1 => Ok(usize::try_from(n).unwrap_or(usize::MAX)),
-        n => Err(PyValueError::new_err(format!("max_iterations: must be at least 1 (or -1 for no limit), got {n}"))),
+/// `max_iterations` as IPC Toolkit takes it: a positive count, or -1 for no limit. Read from
+/// any Python integer: one beyond 64 bits is a ValueError too (pyo3's `i64` would raise
+/// OverflowError), a float a TypeError.
+#[derive(Clone, Copy)]
+struct Iterations(usize);
+
+impl<'a, 'py> FromPyObject<'a, 'py> for Iterations {
+    type Error = PyErr;
+
+    fn extract(obj: pyo3::Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        let index = obj.call_method0("__index__").map_err(|_| {
+            pyo3::exceptions::PyTypeError::new_err(format!(
+                "max_iterations: expected an integer, got {}",
+                crate::convert::describe(&obj)
+            ))
+        })?;
+        match index.extract::<i64>() {
+            Ok(-1) => Ok(Iterations(usize::MAX)),
+            Ok(n) if n >= 1 => Ok(Iterations(usize::try_from(n).unwrap_or(usize::MAX))),
+            _ => Err(PyValueError::new_err(format!(
+                "max_iterations: must be at least 1 (or -1 for no limit), got {}",
+                index.str().map(|s| s.to_string()).unwrap_or_default()
+            ))),
+        }
     }
 }
 
@@ -37,9 +55,10 @@ impl AdditiveCcd {
     const DEFAULT_CONSERVATIVE_RESCALING: f64 = 0.9;
 
     #[new]
-    #[pyo3(signature = (max_iterations = 10_000_000, conservative_rescaling = 0.9))]
-    fn new(max_iterations: i64, conservative_rescaling: f64) -> PyResult<Self> {
-        let inner = Core { max_iterations: iterations(max_iterations)?, conservative_rescaling };
+    #[pyo3(signature = (max_iterations = Iterations(10_000_000), conservative_rescaling = 0.9))]
+    #[pyo3(text_signature = "(max_iterations=10000000, conservative_rescaling=0.9)")]
+    fn new(max_iterations: Iterations, conservative_rescaling: f64) -> PyResult<Self> {
+        let inner = Core { max_iterations: max_iterations.0, conservative_rescaling };
         inner.validate().py()?;
         Ok(Self { inner })
     }
@@ -65,8 +84,8 @@ impl AdditiveCcd {
     }
 
     #[setter]
-    fn set_max_iterations(&mut self, value: i64) -> PyResult<()> {
-        self.inner.max_iterations = iterations(value)?;
+    fn set_max_iterations(&mut self, value: Iterations) -> PyResult<()> {
+        self.inner.max_iterations = value.0;
         Ok(())
     }
 

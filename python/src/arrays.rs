@@ -49,10 +49,50 @@ pub fn matrix<'py, const R: usize, const C: usize>(
     PyArray1::from_vec(py, row_major).reshape([R, C]).expect("R * C entries reshape to (R, C)")
 }
 
-/// Reads an (N, d) array of finite coordinates (any real dtype and memory order) as a flat
-/// row-major vector; `dims` lists the accepted d. Returns the values and d.
-pub fn positions(name: &str, obj: &Bound<'_, PyAny>, dims: &[usize]) -> PyResult<(Vec<f64>, usize)> {
-    let array: numpy::PyArrayLike2<'_, f64, numpy::AllowTypeChange> = obj.extract().map_err(|_| {
+/// An (N, d) array of coordinates read from Python, flat row-major: borrowed from the numpy
+/// array when it already is C-contiguous float64 (no copy), converted once otherwise (other
+/// memory orders, strided views, float32, integers, lists).
+///
+/// The borrow is a numpy-crate readonly borrow, so while it lives no Rust code can write the
+/// array; `as_slice` gives a `&[f64]`, which is `Send`, so the computation may run with the
+/// GIL released. Python code writing the same array from another thread during the call is,
+/// as for every numpy extension, the caller's responsibility.
+pub struct Positions<'py> {
+    array: numpy::PyArrayLike2<'py, f64, numpy::AllowTypeChange>,
+    /// The row-major copy when the array's layout is not C-contiguous.
+    converted: Option<Vec<f64>>,
+}
+
+impl Positions<'_> {
+    /// The coordinates, flat row-major.
+    pub fn as_slice(&self) -> &[f64] {
+        match &self.converted {
+            Some(values) => values,
+            None => self.array.as_slice().expect("checked C-contiguous when read"),
+        }
+    }
+
+    /// The coordinates as an owned vector (for a core type that keeps them).
+    pub fn into_vec(self) -> Vec<f64> {
+        match self.converted {
+            Some(values) => values,
+            None => self.as_slice().to_vec(),
+        }
+    }
+}
+
+impl std::ops::Deref for Positions<'_> {
+    type Target = [f64];
+    fn deref(&self) -> &[f64] {
+        self.as_slice()
+    }
+}
+
+/// Reads an (N, d) array of finite coordinates (any real dtype and memory order) without
+/// copying when it is C-contiguous float64 (see [`Positions`]); `dims` lists the accepted d.
+/// Returns the values and d.
+pub fn positions_view<'py>(name: &str, obj: &Bound<'py, PyAny>, dims: &[usize]) -> PyResult<(Positions<'py>, usize)> {
+    let array: numpy::PyArrayLike2<'py, f64, numpy::AllowTypeChange> = obj.extract().map_err(|_| {
         PyValueError::new_err(format!("{name}: expected a 2-D array of shape (num_vertices, dim) of numbers"))
     })?;
     let [rows, cols] = [array.shape()[0], array.shape()[1]];
@@ -62,13 +102,20 @@ pub fn positions(name: &str, obj: &Bound<'_, PyAny>, dims: &[usize]) -> PyResult
             dims.iter().map(|d| d.to_string()).collect::<Vec<_>>().join(" or ")
         )));
     }
-    let view = array.as_array();
-    let values: Vec<f64> = match view.as_slice() {
-        Some(slice) => slice.to_vec(),
-        None => view.iter().copied().collect(),
-    };
+    // numpy's `as_slice` also accepts Fortran-contiguous data (in column order), so the row-major
+    // layout is checked here; anything else is copied in row-major order.
+    let converted = if array.is_c_contiguous() { None } else { Some(array.as_array().iter().copied().collect()) };
+    let values = Positions { array, converted };
     diffipc::error::check_finite(name, &values).map_err(crate::convert::to_py_err)?;
     Ok((values, cols))
+}
+
+/// Reads an (N, d) array of finite coordinates (any real dtype and memory order) as an owned
+/// flat row-major vector, for the core types that keep their positions (meshes); `dims`
+/// lists the accepted d. Returns the values and d.
+pub fn positions(name: &str, obj: &Bound<'_, PyAny>, dims: &[usize]) -> PyResult<(Vec<f64>, usize)> {
+    let (values, dim) = positions_view(name, obj, dims)?;
+    Ok((values.into_vec(), dim))
 }
 
 /// Reads an (M, W) array of non-negative integer indices (int32, int64 or unsigned; any
@@ -85,7 +132,10 @@ pub fn indices<const W: usize>(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<V
     if kind != "i" && kind != "u" {
         return Err(PyValueError::new_err(format!("{name}: expected integer indices, got dtype kind '{kind}'")));
     }
-    let array = array.call_method1("astype", ("int64",))?;
+    // Already int64 (the usual case): no copy before the checked conversion to usize below.
+    let kwargs = pyo3::types::PyDict::new(py);
+    kwargs.set_item("copy", false)?;
+    let array = array.call_method("astype", ("int64",), Some(&kwargs))?;
     let array: numpy::PyReadonlyArrayDyn<'_, i64> = array.extract()?;
     let shape = array.shape().to_vec();
     if shape.len() != 2 || shape[1] != W {

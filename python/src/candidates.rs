@@ -5,7 +5,7 @@ use diffipc::candidates as core;
 use numpy::PyArray2;
 use pyo3::prelude::*;
 
-use crate::arrays::{indices_to_numpy, positions};
+use crate::arrays::{indices_to_numpy, positions_view};
 use crate::convert::IntoPy;
 use crate::mesh::CollisionMesh;
 
@@ -111,8 +111,8 @@ macro_rules! candidate_class {
         #[pymethods]
         impl $name {
             #[new]
-            fn new($a: usize, $b: usize) -> Self {
-                Self { $a, $b }
+            fn new($a: crate::convert::Count, $b: crate::convert::Count) -> Self {
+                Self { $a: $a.0, $b: $b.0 }
             }
 
             fn __repr__(&self) -> String {
@@ -171,6 +171,36 @@ candidate_class!(FaceVertexCandidate, FaceVertexCandidate, [face_id, vertex_id],
 #[derive(Default)]
 pub struct Candidates {
     pub(crate) inner: core::Candidates,
+    /// (dim, vertices, edges, faces) of the mesh `build` found them on; None for candidates
+    /// given as ids (pickled before this was kept), which are only range-checked.
+    built_for: Option<[usize; 4]>,
+}
+
+/// The (dim, vertices, edges, faces) a candidate set is tied to.
+fn mesh_key(mesh: &diffipc::mesh::CollisionMesh) -> [usize; 4] {
+    [mesh.dim(), mesh.num_vertices(), mesh.num_edges(), mesh.num_faces()]
+}
+
+impl Candidates {
+    /// Fails unless `mesh` looks like the mesh these candidates were built on (same
+    /// dimension and numbers of vertices, edges and faces): ids of another mesh would
+    /// silently name other elements.
+    pub(crate) fn check_mesh(&self, mesh: &diffipc::mesh::CollisionMesh) -> PyResult<()> {
+        match self.built_for {
+            Some(key) if key != mesh_key(mesh) => Err(pyo3::exceptions::PyValueError::new_err(format!(
+                "mesh: expected the mesh the candidates were built on ({}D, {} vertices, {} edges, {} faces), got {}D, {} vertices, {} edges, {} faces",
+                key[0],
+                key[1],
+                key[2],
+                key[3],
+                mesh.dim(),
+                mesh.num_vertices(),
+                mesh.num_edges(),
+                mesh.num_faces()
+            ))),
+            _ => Ok(()),
+        }
+    }
 }
 
 #[pymethods]
@@ -194,12 +224,13 @@ impl Candidates {
         broad_phase: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<()> {
         let dim = mesh.inner.dim();
-        let (v0, _) = positions("vertices_t0", vertices_t0, &[dim])?;
-        let v1 = vertices_t1.map(|v| positions("vertices_t1", v, &[dim]).map(|p| p.0)).transpose()?;
+        let (v0, _) = positions_view("vertices_t0", vertices_t0, &[dim])?;
+        let v1 = vertices_t1.map(|v| positions_view("vertices_t1", v, &[dim]).map(|p| p.0)).transpose()?;
         let method = method_of(broad_phase_method, broad_phase)?;
-        let inner =
-            py.detach(|| core::Candidates::build(&mesh.inner, &v0, v1.as_deref(), inflation_radius, method)).py()?;
+        let (v0, v1) = (v0.as_slice(), v1.as_ref().map(|v| v.as_slice()));
+        let inner = py.detach(|| core::Candidates::build(&mesh.inner, v0, v1, inflation_radius, method)).py()?;
         self.inner = inner;
+        self.built_for = Some(mesh_key(&mesh.inner));
         Ok(())
     }
 
@@ -215,6 +246,7 @@ impl Candidates {
         min_distance: f64,
         narrow_phase_ccd: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<f64> {
+        self.check_mesh(&mesh.inner)?;
         crate::step_size::candidates_stepsize(
             py,
             &self.inner,
@@ -237,6 +269,7 @@ impl Candidates {
         min_distance: f64,
         narrow_phase_ccd: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<bool> {
+        self.check_mesh(&mesh.inner)?;
         crate::step_size::candidates_step_is_free(
             py,
             &self.inner,
@@ -251,6 +284,7 @@ impl Candidates {
     /// Removes every candidate.
     fn clear(&mut self) {
         self.inner.clear();
+        self.built_for = None;
     }
 
     /// Whether there is no candidate.
@@ -313,6 +347,9 @@ impl Candidates {
         for kind in ["vv", "ev", "ee", "fv"] {
             d.set_item(kind, self.to_array(py, kind)?)?;
         }
+        if let Some(key) = self.built_for {
+            d.set_item("built_for", key.to_vec())?;
+        }
         Ok(d)
     }
 
@@ -324,6 +361,10 @@ impl Candidates {
             crate::arrays::indices::<2>(kind, &item)
         };
         let _ = py;
+        self.built_for = match state.get_item("built_for")? {
+            Some(key) => Some(key.extract::<[crate::convert::Count; 4]>()?.map(|c| c.0)),
+            None => None,
+        };
         self.inner = core::Candidates {
             vv: read("vv")?
                 .into_iter()

@@ -88,8 +88,10 @@ impl VertexRepulsion {
     }
 
     #[new]
-    #[pyo3(signature = (collision_distance = 0.02, stiffness = 1e4, max_pairs = 1000))]
-    fn new(collision_distance: f64, stiffness: f64, max_pairs: usize) -> PyResult<Self> {
+    #[pyo3(signature = (collision_distance = 0.02, stiffness = 1e4, max_pairs = crate::convert::Count(1000)))]
+    #[pyo3(text_signature = "(collision_distance=0.02, stiffness=10000.0, max_pairs=1000)")]
+    fn new(collision_distance: f64, stiffness: f64, max_pairs: crate::convert::Count) -> PyResult<Self> {
+        let max_pairs = max_pairs.0;
         Ok(Self { inner: CoreVertexRepulsion::new(collision_distance, stiffness, max_pairs).py()? })
     }
 

@@ -6,7 +6,7 @@ use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
-use crate::arrays::{indices_to_numpy, positions};
+use crate::arrays::{indices_to_numpy, positions_view};
 use crate::candidates::{BroadPhaseMethod, Candidates, method_of};
 use crate::convert::IntoPy;
 use crate::distance::EdgeEdgeDistanceType;
@@ -33,8 +33,8 @@ macro_rules! collision_class {
         impl $name {
             /// A view from its fields (what `repr` shows and pickling stores).
             #[new]
-            fn new($($field: $ty,)* vertex_ids: Vec<usize>, weight: f64) -> Self {
-                Self { $($field,)* vertex_ids, weight }
+            fn new($($field: crate::convert::Arg<$ty>,)* vertex_ids: Vec<crate::convert::Count>, weight: f64) -> Self {
+                Self { $($field: $field.0,)* vertex_ids: vertex_ids.into_iter().map(|c| c.0).collect(), weight }
             }
 
             #[allow(clippy::type_complexity)]
@@ -107,7 +107,9 @@ impl Collisions {
             .cast::<CollisionMesh>()
             .map_err(|_| PyTypeError::new_err("mesh: expected a diffipc.CollisionMesh"))?;
         let mesh = &mesh.get().inner;
-        let (vertices, _) = positions("vertices", &args.get_item(offset + 1)?, &[mesh.dim()])?;
+        let vertices_obj = args.get_item(offset + 1)?;
+        let (vertices, _) = positions_view("vertices", &vertices_obj, &[mesh.dim()])?;
+        let vertices = vertices.as_slice();
         let dhat: f64 =
             args.get_item(offset + 2)?.extract().map_err(|_| PyTypeError::new_err("dhat: expected a number"))?;
         let dmin = match (arity, dmin) {
@@ -120,11 +122,12 @@ impl Collisions {
         let options = self.options;
         self.inner = if from_candidates {
             let candidates = first.cast::<Candidates>()?.borrow();
+            candidates.check_mesh(mesh)?;
             let candidates = &candidates.inner;
-            py.detach(|| core::Collisions::from_candidates(candidates, mesh, &vertices, dhat, dmin, options)).py()?
+            py.detach(|| core::Collisions::from_candidates(candidates, mesh, vertices, dhat, dmin, options)).py()?
         } else {
             let method = method_of(broad_phase_method, broad_phase)?;
-            py.detach(|| core::Collisions::build_with_options(mesh, &vertices, dhat, dmin, method, options)).py()?
+            py.detach(|| core::Collisions::build_with_options(mesh, vertices, dhat, dmin, method, options)).py()?
         };
         Ok(())
     }
@@ -158,8 +161,9 @@ impl Collisions {
         mesh: &CollisionMesh,
         vertices: &Bound<'_, PyAny>,
     ) -> PyResult<f64> {
-        let (v, _) = positions("vertices", vertices, &[mesh.inner.dim()])?;
-        py.detach(|| self.inner.compute_minimum_distance(&mesh.inner, &v)).py()
+        let (v, _) = positions_view("vertices", vertices, &[mesh.inner.dim()])?;
+        let v = v.as_slice();
+        py.detach(|| self.inner.compute_minimum_distance(&mesh.inner, v)).py()
     }
 
     /// The activation distance the set was built with.

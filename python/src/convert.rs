@@ -94,3 +94,52 @@ pub fn describe(obj: &Bound<'_, PyAny>) -> String {
         Err(_) => "an object of unknown type".to_owned(),
     }
 }
+
+/// A count or an index from Python: a non-negative integer that fits in `usize`.
+///
+/// pyo3's own `usize` argument answers a negative or too large integer with OverflowError;
+/// this one raises ValueError ("expected a non-negative integer, got -1"), and TypeError for
+/// a float or another non-integer, and pyo3 notes the argument's name on either.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Count(pub usize);
+
+impl<'a, 'py> FromPyObject<'a, 'py> for Count {
+    type Error = PyErr;
+
+    fn extract(obj: pyo3::Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        let index = obj.call_method0("__index__").map_err(|_| {
+            pyo3::exceptions::PyTypeError::new_err(format!("expected an integer, got {}", describe(&obj)))
+        })?;
+        index.extract::<usize>().map(Count).map_err(|_| {
+            let text = index.str().map(|s| s.to_string()).unwrap_or_default();
+            PyValueError::new_err(format!("expected a non-negative integer below 2^64, got {text}"))
+        })
+    }
+}
+
+/// A constructor argument of the collision views, read with [`Count`]'s checks for ids.
+pub struct Arg<T>(pub T);
+
+impl<'a, 'py> FromPyObject<'a, 'py> for Arg<usize> {
+    type Error = PyErr;
+
+    fn extract(obj: pyo3::Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        Ok(Arg(obj.extract::<Count>()?.0))
+    }
+}
+
+impl<'a, 'py> FromPyObject<'a, 'py> for Arg<f64> {
+    type Error = PyErr;
+
+    fn extract(obj: pyo3::Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        obj.extract::<f64>().map(Arg)
+    }
+}
+
+impl<'a, 'py> FromPyObject<'a, 'py> for Arg<crate::distance::EdgeEdgeDistanceType> {
+    type Error = PyErr;
+
+    fn extract(obj: pyo3::Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        obj.extract::<crate::distance::EdgeEdgeDistanceType>().map(Arg).map_err(Into::into)
+    }
+}

@@ -6,7 +6,7 @@ use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
-use crate::arrays::positions;
+use crate::arrays::positions_view;
 use crate::collisions::Collisions;
 use crate::convert::IntoPy;
 use crate::linalg::PSDProjectionMethod;
@@ -119,14 +119,15 @@ impl FrictionCollisions {
         }
         let mu_s = coefficient("mu", &args.get_item(rest)?)?;
         let mu_k = if args.len() == rest + 2 { coefficient("mu_k", &args.get_item(rest + 1)?)? } else { mu_s.clone() };
-        let (v, _) = positions("vertices", vertices, &[mesh.inner.dim()])?;
+        let (v, _) = positions_view("vertices", vertices, &[mesh.inner.dim()])?;
+        let v = v.as_slice();
         let inner = match (&mu_s, &mu_k) {
             (Coefficient::Uniform(s), Coefficient::Uniform(k)) => {
                 let coefficients = FrictionCoefficients::Uniform { mu_s: *s, mu_k: *k };
                 py.detach(|| {
                     core::FrictionCollisions::build_with_coefficients(
                         &mesh.inner,
-                        &v,
+                        v,
                         &collisions.inner,
                         &barrier,
                         coefficients,
@@ -138,7 +139,7 @@ impl FrictionCollisions {
                 py.detach(|| {
                     core::FrictionCollisions::build_with_coefficients(
                         &mesh.inner,
-                        &v,
+                        v,
                         &collisions.inner,
                         &barrier,
                         coefficients,
@@ -258,8 +259,9 @@ impl FrictionPotential {
         mesh: &CollisionMesh,
         velocities: &Bound<'_, PyAny>,
     ) -> PyResult<f64> {
-        let (v, _) = positions("velocities", velocities, &[mesh.inner.dim()])?;
-        py.detach(|| self.inner.value(&collisions.inner, &mesh.inner, &v)).py()
+        let (v, _) = positions_view("velocities", velocities, &[mesh.inner.dim()])?;
+        let v = v.as_slice();
+        py.detach(|| self.inner.value(&collisions.inner, &mesh.inner, v)).py()
     }
 
     /// The gradient of D with respect to the velocities, length ndof.
@@ -270,8 +272,9 @@ impl FrictionPotential {
         mesh: &CollisionMesh,
         velocities: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let (v, _) = positions("velocities", velocities, &[mesh.inner.dim()])?;
-        let g = py.detach(|| self.inner.gradient(&collisions.inner, &mesh.inner, &v)).py()?;
+        let (v, _) = positions_view("velocities", velocities, &[mesh.inner.dim()])?;
+        let v = v.as_slice();
+        let g = py.detach(|| self.inner.gradient(&collisions.inner, &mesh.inner, v)).py()?;
         Ok(PyArray1::from_vec(py, g))
     }
 
@@ -286,9 +289,10 @@ impl FrictionPotential {
         velocities: &Bound<'py, PyAny>,
         project_hessian_to_psd: PSDProjectionMethod,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let (v, _) = positions("velocities", velocities, &[mesh.inner.dim()])?;
+        let (v, _) = positions_view("velocities", velocities, &[mesh.inner.dim()])?;
+        let v = v.as_slice();
         let h =
-            py.detach(|| self.inner.hessian(&collisions.inner, &mesh.inner, &v, project_hessian_to_psd.into())).py()?;
+            py.detach(|| self.inner.hessian(&collisions.inner, &mesh.inner, v, project_hessian_to_psd.into())).py()?;
         to_scipy_csc(py, &h)
     }
 
@@ -312,12 +316,12 @@ impl FrictionPotential {
         no_mu: bool,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let dim = [mesh.inner.dim()];
-        let (x, _) = positions("rest_positions", rest_positions, &dim)?;
-        let (u, _) = positions("lagged_displacements", lagged_displacements, &dim)?;
-        let (v, _) = positions("velocities", velocities, &dim)?;
+        let (x, _) = positions_view("rest_positions", rest_positions, &dim)?;
+        let (u, _) = positions_view("lagged_displacements", lagged_displacements, &dim)?;
+        let (v, _) = positions_view("velocities", velocities, &dim)?;
+        let (x, u, v) = (x.as_slice(), u.as_slice(), v.as_slice());
         let barrier = normal_potential.inner;
-        let f =
-            py.detach(|| self.inner.force(&collisions.inner, &mesh.inner, &x, &u, &v, &barrier, dmin, no_mu)).py()?;
+        let f = py.detach(|| self.inner.force(&collisions.inner, &mesh.inner, x, u, v, &barrier, dmin, no_mu)).py()?;
         Ok(PyArray1::from_vec(py, f))
     }
 
@@ -339,14 +343,13 @@ impl FrictionPotential {
         dmin: f64,
     ) -> PyResult<Bound<'py, PyAny>> {
         let dim = [mesh.inner.dim()];
-        let (x, _) = positions("rest_positions", rest_positions, &dim)?;
-        let (u, _) = positions("lagged_displacements", lagged_displacements, &dim)?;
-        let (v, _) = positions("velocities", velocities, &dim)?;
+        let (x, _) = positions_view("rest_positions", rest_positions, &dim)?;
+        let (u, _) = positions_view("lagged_displacements", lagged_displacements, &dim)?;
+        let (v, _) = positions_view("velocities", velocities, &dim)?;
+        let (x, u, v) = (x.as_slice(), u.as_slice(), v.as_slice());
         let barrier = normal_potential.inner;
         let j = py
-            .detach(|| {
-                self.inner.force_jacobian(&collisions.inner, &mesh.inner, &x, &u, &v, &barrier, wrt.into(), dmin)
-            })
+            .detach(|| self.inner.force_jacobian(&collisions.inner, &mesh.inner, x, u, v, &barrier, wrt.into(), dmin))
             .py()?;
         to_scipy_csc(py, &j)
     }

@@ -6,8 +6,8 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
-use crate::arrays::{indices, indices_to_numpy, positions, positions_to_numpy};
-use crate::convert::IntoPy;
+use crate::arrays::{indices, indices_to_numpy, positions, positions_to_numpy, positions_view};
+use crate::convert::{Count, IntoPy};
 
 /// A surface (or 2D curve) mesh on which collisions are computed: rest positions (|V| x dim,
 /// dim 2 or 3), edges (|E| x 2) and faces (|F| x 3, empty in 2D), with adjacency, vertex and
@@ -157,7 +157,7 @@ impl CollisionMesh {
         py: Python<'py>,
         full_positions: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let (full, _) = positions("full_positions", full_positions, &[self.inner.dim()])?;
+        let (full, _) = positions_view("full_positions", full_positions, &[self.inner.dim()])?;
         let v = self.inner.vertices(&full).py()?;
         positions_to_numpy(py, &v, self.inner.dim())
     }
@@ -168,7 +168,7 @@ impl CollisionMesh {
         py: Python<'py>,
         full_displacements: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let (full, _) = positions("full_displacements", full_displacements, &[self.inner.dim()])?;
+        let (full, _) = positions_view("full_displacements", full_displacements, &[self.inner.dim()])?;
         let v = self.inner.map_displacements(&full).py()?;
         positions_to_numpy(py, &v, self.inner.dim())
     }
@@ -282,7 +282,7 @@ pub fn edges<'py>(py: Python<'py>, faces: &Bound<'py, PyAny>) -> PyResult<Bound<
 /// The length of the diagonal of the vertices' axis-aligned bounding box.
 #[pyfunction]
 pub fn world_bbox_diagonal_length(vertices: &Bound<'_, PyAny>) -> PyResult<f64> {
-    let (v, dim) = positions("vertices", vertices, &[2, 3])?;
+    let (v, dim) = positions_view("vertices", vertices, &[2, 3])?;
     core::world_bbox_diagonal_length(&v, dim).py()
 }
 
@@ -332,12 +332,15 @@ pub fn write_surface(
 #[pyo3(signature = (subdivisions, radius = 1.0))]
 pub fn icosphere<'py>(
     py: Python<'py>,
-    subdivisions: u32,
+    subdivisions: Count,
     radius: f64,
 ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<i64>>)> {
+    let Count(subdivisions) = subdivisions;
     if subdivisions > 9 {
         return Err(pyo3::exceptions::PyValueError::new_err(format!("subdivisions: at most 9, got {subdivisions}")));
     }
+    diffipc::error::check_positive("radius", radius).py()?;
+    let subdivisions = subdivisions as u32; // at most 9, checked above
     let mesh = py.detach(|| core::generate::icosphere(subdivisions, radius));
     Ok((positions_to_numpy(py, &mesh.vertices, 3)?, indices_to_numpy(py, &mesh.faces)?))
 }
@@ -347,14 +350,24 @@ pub fn icosphere<'py>(
 #[pyo3(signature = (major_segments, minor_segments, major_radius = 1.0, minor_radius = 0.25))]
 pub fn torus<'py>(
     py: Python<'py>,
-    major_segments: usize,
-    minor_segments: usize,
+    major_segments: Count,
+    minor_segments: Count,
     major_radius: f64,
     minor_radius: f64,
 ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<i64>>)> {
+    let (Count(major_segments), Count(minor_segments)) = (major_segments, minor_segments);
     if major_segments < 3 || minor_segments < 3 {
         return Err(pyo3::exceptions::PyValueError::new_err("major_segments, minor_segments: at least 3 each"));
     }
+    // A cap that keeps a typo from asking for more memory than the machine has.
+    const MAX_VERTICES: usize = 1 << 26;
+    if major_segments.checked_mul(minor_segments).is_none_or(|n| n > MAX_VERTICES) {
+        return Err(pyo3::exceptions::PyValueError::new_err(format!(
+            "major_segments, minor_segments: at most {MAX_VERTICES} vertices in all, got {major_segments} x {minor_segments}"
+        )));
+    }
+    diffipc::error::check_positive("major_radius", major_radius).py()?;
+    diffipc::error::check_positive("minor_radius", minor_radius).py()?;
     let mesh = py.detach(|| core::generate::torus(major_segments, minor_segments, major_radius, minor_radius));
     Ok((positions_to_numpy(py, &mesh.vertices, 3)?, indices_to_numpy(py, &mesh.faces)?))
 }

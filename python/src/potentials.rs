@@ -6,7 +6,7 @@ use faer::sparse::SparseColMat;
 use numpy::PyArray1;
 use pyo3::prelude::*;
 
-use crate::arrays::positions;
+use crate::arrays::positions_view;
 use crate::barrier::{barrier_kind, barrier_object};
 use crate::collisions::Collisions;
 use crate::convert::IntoPy;
@@ -115,8 +115,9 @@ impl BarrierPotential {
         mesh: &CollisionMesh,
         vertices: &Bound<'_, PyAny>,
     ) -> PyResult<f64> {
-        let (v, _) = positions("vertices", vertices, &[mesh.inner.dim()])?;
-        py.detach(|| self.inner.value(&collisions.inner, &mesh.inner, &v)).py()
+        let (v, _) = positions_view("vertices", vertices, &[mesh.inner.dim()])?;
+        let v = v.as_slice();
+        py.detach(|| self.inner.value(&collisions.inner, &mesh.inner, v)).py()
     }
 
     /// The gradient of B, length ndof (row-flattened vertices).
@@ -127,8 +128,9 @@ impl BarrierPotential {
         mesh: &CollisionMesh,
         vertices: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let (v, _) = positions("vertices", vertices, &[mesh.inner.dim()])?;
-        let g = py.detach(|| self.inner.gradient(&collisions.inner, &mesh.inner, &v)).py()?;
+        let (v, _) = positions_view("vertices", vertices, &[mesh.inner.dim()])?;
+        let v = v.as_slice();
+        let g = py.detach(|| self.inner.gradient(&collisions.inner, &mesh.inner, v)).py()?;
         Ok(PyArray1::from_vec(py, g))
     }
 
@@ -143,9 +145,10 @@ impl BarrierPotential {
         vertices: &Bound<'py, PyAny>,
         project_hessian_to_psd: PSDProjectionMethod,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let (v, _) = positions("vertices", vertices, &[mesh.inner.dim()])?;
+        let (v, _) = positions_view("vertices", vertices, &[mesh.inner.dim()])?;
+        let v = v.as_slice();
         let h =
-            py.detach(|| self.inner.hessian(&collisions.inner, &mesh.inner, &v, project_hessian_to_psd.into())).py()?;
+            py.detach(|| self.inner.hessian(&collisions.inner, &mesh.inner, v, project_hessian_to_psd.into())).py()?;
         to_scipy_csc(py, &h)
     }
 

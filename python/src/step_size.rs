@@ -6,10 +6,10 @@ use diffipc::ccd::{self as core, NarrowPhaseCcd};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 
-use crate::arrays::{Points, indices, positions};
+use crate::arrays::{Points, Positions, indices, positions_view};
 use crate::candidates::{BroadPhaseMethod, method_of};
 use crate::ccd::answer;
-use crate::convert::IntoPy;
+use crate::convert::{Count, IntoPy};
 use crate::mesh::CollisionMesh;
 
 /// Tight-Inclusion continuous collision detection (Wang et al. 2021) with the strategy of
@@ -42,9 +42,10 @@ macro_rules! narrow_phase_call {
 #[pymethods]
 impl TightInclusionCCD {
     #[new]
-    #[pyo3(signature = (tolerance = 1e-6, max_iterations = 10_000_000, conservative_rescaling = 0.8))]
-    fn new(tolerance: f64, max_iterations: usize, conservative_rescaling: f64) -> PyResult<Self> {
-        let inner = core::TightInclusionCcd::new(tolerance, max_iterations, conservative_rescaling);
+    #[pyo3(signature = (tolerance = 1e-6, max_iterations = Count(10_000_000), conservative_rescaling = 0.8))]
+    #[pyo3(text_signature = "(tolerance=1e-06, max_iterations=10000000, conservative_rescaling=0.8)")]
+    fn new(tolerance: f64, max_iterations: Count, conservative_rescaling: f64) -> PyResult<Self> {
+        let inner = core::TightInclusionCcd::new(tolerance, max_iterations.0, conservative_rescaling);
         inner.validate().py()?;
         Ok(Self { inner })
     }
@@ -80,7 +81,8 @@ impl TightInclusionCCD {
         self.inner.max_iterations
     }
     #[setter]
-    fn set_max_iterations(&mut self, value: usize) -> PyResult<()> {
+    fn set_max_iterations(&mut self, value: Count) -> PyResult<()> {
+        let Count(value) = value;
         if value == 0 {
             return Err(PyValueError::new_err("max_iterations: must be at least 1, got 0"));
         }
@@ -263,14 +265,14 @@ macro_rules! with_narrow_phase {
 }
 
 /// The vertex arrays of a step: both (N, dim) with the mesh's dim and N.
-fn step_arrays(
+fn step_arrays<'py>(
     mesh: &CollisionMesh,
-    vertices_t0: &Bound<'_, PyAny>,
-    vertices_t1: &Bound<'_, PyAny>,
-) -> PyResult<(Vec<f64>, Vec<f64>)> {
+    vertices_t0: &Bound<'py, PyAny>,
+    vertices_t1: &Bound<'py, PyAny>,
+) -> PyResult<(Positions<'py>, Positions<'py>)> {
     let dim = mesh.inner.dim();
-    let (v0, _) = positions("vertices_t0", vertices_t0, &[dim])?;
-    let (v1, _) = positions("vertices_t1", vertices_t1, &[dim])?;
+    let (v0, _) = positions_view("vertices_t0", vertices_t0, &[dim])?;
+    let (v1, _) = positions_view("vertices_t1", vertices_t1, &[dim])?;
     if v0.len() != v1.len() {
         return Err(PyValueError::new_err(format!(
             "vertices_t1: expected the shape of vertices_t0 ({}, {dim}), got ({}, {dim})",
@@ -304,16 +306,17 @@ pub fn compute_collision_free_stepsize(
     check_intersections: bool,
 ) -> PyResult<f64> {
     let (v0, v1) = step_arrays(mesh, vertices_t0, vertices_t1)?;
+    let (v0, v1) = (v0.as_slice(), v1.as_slice());
     let method = method_of(broad_phase_method, broad_phase)?;
     let np = narrow_phase_of(narrow_phase_ccd)?;
     py.detach(|| {
         with_narrow_phase!(np, |ccd| if check_intersections {
-            core::compute_collision_free_stepsize(&mesh.inner, &v0, &v1, method, min_distance, &ccd)
+            core::compute_collision_free_stepsize(&mesh.inner, v0, v1, method, min_distance, &ccd)
         } else {
             core::compute_collision_free_stepsize_assuming_intersection_free(
                 &mesh.inner,
-                &v0,
-                &v1,
+                v0,
+                v1,
                 method,
                 min_distance,
                 &ccd,
@@ -341,10 +344,11 @@ pub fn is_step_collision_free(
     broad_phase_method: Option<BroadPhaseMethod>,
 ) -> PyResult<bool> {
     let (v0, v1) = step_arrays(mesh, vertices_t0, vertices_t1)?;
+    let (v0, v1) = (v0.as_slice(), v1.as_slice());
     let method = method_of(broad_phase_method, broad_phase)?;
     let np = narrow_phase_of(narrow_phase_ccd)?;
     py.detach(|| {
-        with_narrow_phase!(np, |ccd| core::is_step_collision_free(&mesh.inner, &v0, &v1, method, min_distance, &ccd))
+        with_narrow_phase!(np, |ccd| core::is_step_collision_free(&mesh.inner, v0, v1, method, min_distance, &ccd))
     })
     .py()
 }
@@ -361,9 +365,10 @@ pub fn has_intersections(
     broad_phase: Option<&Bound<'_, PyAny>>,
     broad_phase_method: Option<BroadPhaseMethod>,
 ) -> PyResult<bool> {
-    let (v, _) = positions("vertices", vertices, &[mesh.inner.dim()])?;
+    let (v, _) = positions_view("vertices", vertices, &[mesh.inner.dim()])?;
+    let v = v.as_slice();
     let method = method_of(broad_phase_method, broad_phase)?;
-    py.detach(|| diffipc::intersections::has_intersections(&mesh.inner, &v, method)).py()
+    py.detach(|| diffipc::intersections::has_intersections(&mesh.inner, v, method)).py()
 }
 
 /// `Candidates.compute_collision_free_stepsize`: the earliest time of impact over the
@@ -378,12 +383,13 @@ pub fn candidates_stepsize(
     narrow_phase_ccd: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<f64> {
     let (v0, v1) = step_arrays(mesh, vertices_t0, vertices_t1)?;
+    let (v0, v1) = (v0.as_slice(), v1.as_slice());
     let np = narrow_phase_of(narrow_phase_ccd)?;
     py.detach(|| {
         with_narrow_phase!(np, |ccd| candidates.compute_collision_free_stepsize(
             &mesh.inner,
-            &v0,
-            &v1,
+            v0,
+            v1,
             min_distance,
             &ccd
         ))
@@ -402,9 +408,10 @@ pub fn candidates_step_is_free(
     narrow_phase_ccd: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<bool> {
     let (v0, v1) = step_arrays(mesh, vertices_t0, vertices_t1)?;
+    let (v0, v1) = (v0.as_slice(), v1.as_slice());
     let np = narrow_phase_of(narrow_phase_ccd)?;
     py.detach(|| {
-        with_narrow_phase!(np, |ccd| candidates.is_step_collision_free(&mesh.inner, &v0, &v1, min_distance, &ccd))
+        with_narrow_phase!(np, |ccd| candidates.is_step_collision_free(&mesh.inner, v0, v1, min_distance, &ccd))
     })
     .py()
 }
@@ -529,13 +536,12 @@ pub fn candidate_ccd<C: CandidateCcd>(
         let (local, edges, faces) = C::on_stencil();
         py.detach(|| with_narrow_phase!(np, |ccd| local.run(&v0, &v1, dim, &edges, &faces, min_distance, tmax, &ccd)))
     } else {
-        let (v0, dim) = positions("vertices_t0", vertices_t0, &[2, 3])?;
-        let (v1, _) = positions("vertices_t1", vertices_t1, &[dim])?;
+        let (v0, dim) = positions_view("vertices_t0", vertices_t0, &[2, 3])?;
+        let (v1, _) = positions_view("vertices_t1", vertices_t1, &[dim])?;
+        let (v0, v1) = (v0.as_slice(), v1.as_slice());
         let edges = edges.filter(|e| !e.is_none()).map(|e| indices::<2>("edges", e)).transpose()?.unwrap_or_default();
         let faces = faces.filter(|f| !f.is_none()).map(|f| indices::<3>("faces", f)).transpose()?.unwrap_or_default();
-        py.detach(|| {
-            with_narrow_phase!(np, |ccd| candidate.run(&v0, &v1, dim, &edges, &faces, min_distance, tmax, &ccd))
-        })
+        py.detach(|| with_narrow_phase!(np, |ccd| candidate.run(v0, v1, dim, &edges, &faces, min_distance, tmax, &ccd)))
     }
     .py()?;
     Ok(answer(toi, tmax))

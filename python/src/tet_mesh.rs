@@ -13,7 +13,7 @@ use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
 
 use crate::arrays::{indices, indices_to_numpy, positions, positions_to_numpy};
-use crate::convert::IntoPy;
+use crate::convert::{Count, IntoPy};
 use crate::mesh::CollisionMesh;
 
 /// 3 x 3 matrices as a (T, 3, 3) numpy array, `out[e, i, j] = m[e][(i, j)]`.
@@ -98,8 +98,10 @@ impl TetrahedralMesh {
     /// (torch-diffsim's `resolution` counts grid points and its cube is $[0, s]^3$; here it
     /// counts cells and the cube is centred at the origin.)
     #[staticmethod]
-    #[pyo3(signature = (resolution = 5, size = 1.0))]
-    fn create_cube(py: Python<'_>, resolution: usize, size: f64) -> PyResult<Self> {
+    #[pyo3(signature = (resolution = Count(5), size = 1.0))]
+    #[pyo3(text_signature = "(resolution=5, size=1.0)")]
+    fn create_cube(py: Python<'_>, resolution: Count, size: f64) -> PyResult<Self> {
+        let Count(resolution) = resolution;
         Ok(Self::from_core(py.detach(|| TetMesh::cube(resolution, size)).py()?))
     }
 
@@ -107,22 +109,26 @@ impl TetrahedralMesh {
     /// `resolution` = (nx, ny, nz) cells, 6 tetrahedra each; vertex (i, j, k) of the grid is
     /// index $i + (n_x + 1)(j + (n_y + 1) k)$.
     #[staticmethod]
-    #[pyo3(signature = (resolution = [4, 4, 4], extents = [1.0, 1.0, 1.0]))]
-    fn create_box(py: Python<'_>, resolution: [usize; 3], extents: [f64; 3]) -> PyResult<Self> {
+    #[pyo3(signature = (resolution = [Count(4); 3], extents = [1.0, 1.0, 1.0]))]
+    #[pyo3(text_signature = "(resolution=(4, 4, 4), extents=(1.0, 1.0, 1.0))")]
+    fn create_box(py: Python<'_>, resolution: [Count; 3], extents: [f64; 3]) -> PyResult<Self> {
+        let resolution = resolution.map(|c| c.0);
         Ok(Self::from_core(py.detach(|| TetMesh::boxed(resolution, extents)).py()?))
     }
 
     /// A beam along x, $[0, \ell] \times [-t/2, t/2]^2$ (`length` = $\ell$, `thickness` = t) on
     /// `length_cells` x `cross_cells` x `cross_cells` cells; its end x = 0 is the one to clamp.
     #[staticmethod]
-    #[pyo3(signature = (length_cells = 8, cross_cells = 2, length = 1.0, thickness = 0.25))]
+    #[pyo3(signature = (length_cells = Count(8), cross_cells = Count(2), length = 1.0, thickness = 0.25))]
+    #[pyo3(text_signature = "(length_cells=8, cross_cells=2, length=1.0, thickness=0.25)")]
     fn create_beam(
         py: Python<'_>,
-        length_cells: usize,
-        cross_cells: usize,
+        length_cells: Count,
+        cross_cells: Count,
         length: f64,
         thickness: f64,
     ) -> PyResult<Self> {
+        let (Count(length_cells), Count(cross_cells)) = (length_cells, cross_cells);
         Ok(Self::from_core(py.detach(|| TetMesh::beam(length_cells, cross_cells, length, thickness)).py()?))
     }
 
@@ -140,12 +146,11 @@ impl TetrahedralMesh {
         py: Python<'_>,
         vertices: &Bound<'_, PyAny>,
         faces: &Bound<'_, PyAny>,
-        resolution: i64,
+        resolution: Count,
     ) -> PyResult<Self> {
         let (vertices, _) = positions("vertices", vertices, &[3])?;
         let faces = indices::<3>("faces", faces)?;
-        let resolution = usize::try_from(resolution)
-            .map_err(|_| PyValueError::new_err(format!("resolution: must be at least 1, got {resolution}")))?;
+        let Count(resolution) = resolution;
         Ok(Self::from_core(py.detach(|| TetMesh::from_surface(&vertices, &faces, resolution)).py()?))
     }
 
