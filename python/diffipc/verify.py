@@ -48,9 +48,20 @@ def _as_point(x) -> np.ndarray:
     return x.copy()
 
 
+def _positive(name: str, value) -> float:
+    """``value`` as a positive finite float, or ValueError naming it (a NaN tolerance would
+    make every check fail silently, an infinite one pass)."""
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name}: expected a number, got {type(value).__name__}") from None
+    if not (value > 0 and np.isfinite(value)):
+        raise ValueError(f"{name}: must be positive and finite, got {value}")
+    return value
+
+
 def _step(x: np.ndarray, relative_step: float) -> float:
-    if not relative_step > 0:
-        raise ValueError(f"relative_step: must be positive, got {relative_step}")
+    relative_step = _positive("relative_step", relative_step)
     return relative_step * max(1.0, float(np.max(np.abs(x), initial=0.0)))
 
 
@@ -120,6 +131,7 @@ def check_gradient(fun: Callable, grad: Callable, x, tolerance: float = 1e-6,
     With ``relative_step=None`` the best step of :data:`STEP_LADDER` is used.
     """
     x = _as_point(x)
+    tolerance, floor = _positive("tolerance", tolerance), _positive("floor", floor)
     analytic = np.ravel(_dense(grad(x)))
     if analytic.shape != x.shape:
         raise ValueError(f"grad: returned shape {analytic.shape}, expected {x.shape}")
@@ -133,6 +145,7 @@ def check_hessian(grad: Callable, hess: Callable, x, tolerance: float = 1e-6,
     With ``relative_step=None`` the best step of :data:`STEP_LADDER` is used.
     """
     x = _as_point(x)
+    tolerance, floor = _positive("tolerance", tolerance), _positive("floor", floor)
     analytic = _dense(hess(x))
     if analytic.shape != (x.size, x.size):
         raise ValueError(f"hess: returned shape {analytic.shape}, expected {(x.size, x.size)}")

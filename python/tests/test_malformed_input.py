@@ -566,7 +566,13 @@ def test_verify_helpers(x, step):
     survives(diffipc.verify.finite_difference_gradient, f, x)
     survives(diffipc.verify.finite_difference_jacobian, g, x)
     survives(diffipc.verify.check_gradient, f, g, np.ones(3), step)
+    survives(diffipc.verify.check_hessian, g, h, np.ones(3), 1e-6, step)
+    survives(diffipc.verify.check_gradient, f, g, np.ones(3), floor=step)
+    survives(diffipc.verify.finite_difference_gradient, f, np.ones(3), step)
     survives(diffipc.verify.check_gradient, step, g, np.ones(3))
+    if not (isinstance(step, (int, float)) and 0 < step < math.inf):
+        with pytest.raises((ValueError, TypeError, OverflowError)):
+            diffipc.verify.check_gradient(f, g, np.ones(3), step)  # a bad tolerance is not a silent False
 
 
 # --------------------------------------------------------------------------------- coverage
