@@ -4,10 +4,17 @@ Run with `make bench` (the extension built with --release). Each row calls both 
 on identical inputs and reports the median over repeats of the time for a batch of calls;
 ratio = ipctk time / diffipc time (above 1: diffipc is faster). Per-call rows include each
 library's Python binding overhead, which dominates for single small kernels.
+
+Rows are printed to stderr as they finish; at the end ONE table for the whole API goes to
+stdout, grouped by area (kernels, collisions, potentials, friction, CCD, step size, input
+layout) with each area's geometric-mean ratio. The "input layout" rows call the same
+functions on C-ordered float64 vertices (read in place, no copy), their Fortran-ordered
+copy, a strided view and float32 (converted once per call), in both libraries.
 """
 
 from __future__ import annotations
 
+import math
 import statistics
 import sys
 import time
@@ -94,7 +101,7 @@ def scene_rows():
         # ~5e-8; diffipc's set is exact, so it can only be smaller.
         count = len(theirs_c.ee_candidates) + len(theirs_c.fv_candidates)
         assert len(ours_c) <= count + len(theirs_c.vv_candidates) + len(theirs_c.ev_candidates)
-        yield f"candidates build, {name}, {len(ours_c)} pairs", ours, theirs
+        yield "collisions", f"candidates build, {name}, {len(ours_c)} pairs", ours, theirs
 
         ours_k, theirs_k = diffipc.Collisions(), ipctk.NormalCollisions()
 
@@ -107,17 +114,51 @@ def scene_rows():
         ours_build(), theirs_build()
         assert len(ours_k) == sum(len(x) for x in (theirs_k.vv_collisions, theirs_k.ev_collisions,
                                                     theirs_k.ee_collisions, theirs_k.fv_collisions))
-        yield f"collisions build, {name}, {len(ours_k)} collisions", ours_build, theirs_build
+        yield "collisions", f"collisions build, {name}, {len(ours_k)} collisions", ours_build, theirs_build
         B, Bt = diffipc.BarrierPotential(dhat), ipctk.BarrierPotential(dhat, 1.0)
-        yield f"barrier value, {name}", lambda: B(ours_k, ours_mesh, V), lambda: Bt(theirs_k, theirs_mesh, V)
-        yield (f"barrier gradient, {name}", lambda: B.gradient(ours_k, ours_mesh, V),
+        yield "potentials", f"barrier value, {name}", lambda: B(ours_k, ours_mesh, V), lambda: Bt(theirs_k, theirs_mesh, V)
+        yield ("potentials", f"barrier gradient, {name}", lambda: B.gradient(ours_k, ours_mesh, V),
                lambda: Bt.gradient(theirs_k, theirs_mesh, V))
-        yield (f"barrier hessian, {name}", lambda: B.hessian(ours_k, ours_mesh, V),
+        yield ("potentials", f"barrier hessian, {name}", lambda: B.hessian(ours_k, ours_mesh, V),
                lambda: Bt.hessian(theirs_k, theirs_mesh, V))
         clamp, clamp_t = diffipc.PSDProjectionMethod.CLAMP, ipctk.PSDProjectionMethod.CLAMP
-        yield (f"barrier hessian (PSD clamp), {name}", lambda: B.hessian(ours_k, ours_mesh, V, clamp),
+        yield ("potentials", f"barrier hessian (PSD clamp), {name}", lambda: B.hessian(ours_k, ours_mesh, V, clamp),
                lambda: Bt.hessian(theirs_k, theirs_mesh, V, clamp_t))
         yield from friction_rows(name, rest, V, dhat, ours_mesh, theirs_mesh, ours_k, theirs_k)
+        if "41k" in name:
+            yield from layout_rows(name, V, dhat, ours_mesh, theirs_mesh, ours_k, theirs_k)
+
+
+def layout_rows(name, V, dhat, ours_mesh, theirs_mesh, ours_k, theirs_k):
+    """The barrier value (a few thousand collisions over 41k vertices, so reading the
+    vertices is a visible part of the call) and the collision build on the same vertices
+    in four layouts: C-ordered float64 (diffipc reads it in place), Fortran order, a strided
+    view (every other row of a twice-as-long array) and float32 (both converted)."""
+    doubled = np.repeat(V, 2, axis=0)
+    layouts = [("C float64", np.ascontiguousarray(V)), ("Fortran float64", np.asfortranarray(V)),
+               ("strided view", doubled[::2]), ("C float32", V.astype(np.float32))]
+    B, Bt = diffipc.BarrierPotential(dhat), ipctk.BarrierPotential(dhat, 1.0)
+    reference = B(ours_k, ours_mesh, V)
+    for label, X in layouts:
+        assert np.array_equal(np.asarray(X, dtype=float), V) or label == "C float32"
+        if label != "C float32":
+            assert B(ours_k, ours_mesh, X) == reference
+        yield ("input layout", f"barrier value, {name}, {label}", lambda X=X: B(ours_k, ours_mesh, X),
+               lambda X=X: Bt(theirs_k, theirs_mesh, X))
+    # The same call with no collisions at all (the sphere at rest): what is left is reading
+    # the vertices, so this row shows the copy that C-ordered float64 input no longer pays.
+    rest = ours_mesh.rest_positions
+    empty, empty_t = diffipc.Collisions(), ipctk.NormalCollisions()
+    empty.build(ours_mesh, rest, dhat)
+    empty_t.build(theirs_mesh, rest, dhat)
+    assert len(empty) == 0
+    for label, X in layouts:
+        yield ("input layout", f"barrier value, no collisions, {name}, {label}", lambda X=X: B(empty, ours_mesh, X),
+               lambda X=X: Bt(empty_t, theirs_mesh, X))
+    ours_c, theirs_c = diffipc.Collisions(), ipctk.NormalCollisions()
+    for label, X in layouts:
+        yield ("input layout", f"collisions build, {name}, {label}", lambda X=X: ours_c.build(ours_mesh, X, dhat),
+               lambda X=X: theirs_c.build(theirs_mesh, X, dhat))
 
 
 def friction_rows(name, rest, V, dhat, ours_mesh, theirs_mesh, ours_k, theirs_k):
@@ -136,18 +177,18 @@ def friction_rows(name, rest, V, dhat, ours_mesh, theirs_mesh, ours_k, theirs_k)
 
     ours_build(), theirs_build()
     assert len(ours_f) == len(theirs_f)
-    yield f"friction build, {name}, {len(ours_f)} collisions", ours_build, theirs_build
+    yield "friction", f"friction build, {name}, {len(ours_f)} collisions", ours_build, theirs_build
     D, Dt = diffipc.FrictionPotential(eps_v), ipctk.FrictionPotential(eps_v)
     args, args_t = (ours_f, ours_mesh, velocity), (theirs_f, theirs_mesh, velocity)
-    yield f"friction value, {name}", lambda: D(*args), lambda: Dt(*args_t)
-    yield f"friction gradient, {name}", lambda: D.gradient(*args), lambda: Dt.gradient(*args_t)
-    yield f"friction hessian, {name}", lambda: D.hessian(*args), lambda: Dt.hessian(*args_t)
+    yield "friction", f"friction value, {name}", lambda: D(*args), lambda: Dt(*args_t)
+    yield "friction", f"friction gradient, {name}", lambda: D.gradient(*args), lambda: Dt.gradient(*args_t)
+    yield "friction", f"friction hessian, {name}", lambda: D.hessian(*args), lambda: Dt.hessian(*args_t)
     u = V - rest
-    yield (f"friction force, {name}", lambda: D.force(ours_f, ours_mesh, rest, u, velocity, B),
+    yield ("friction", f"friction force, {name}", lambda: D.force(ours_f, ours_mesh, rest, u, velocity, B),
            lambda: Dt.force(theirs_f, theirs_mesh, rest, u, velocity, Bt))
     for wrt, wrt_t in [(diffipc.DiffWRT.LAGGED_DISPLACEMENTS, ipctk.TangentialPotential.DiffWRT.LAGGED_DISPLACEMENTS),
                        (diffipc.DiffWRT.VELOCITIES, ipctk.TangentialPotential.DiffWRT.VELOCITIES)]:
-        yield (f"friction force jacobian ({wrt.name.lower()}), {name}",
+        yield ("friction", f"friction force jacobian ({wrt.name.lower()}), {name}",
                lambda wrt=wrt: D.force_jacobian(ours_f, ours_mesh, rest, u, velocity, B, wrt),
                lambda wrt_t=wrt_t: Dt.force_jacobian(theirs_f, theirs_mesh, rest, u, velocity, Bt, wrt_t))
 
@@ -178,11 +219,11 @@ def ccd_rows():
         ours_mesh, theirs_mesh = diffipc.CollisionMesh(V0, E, F), ipctk.CollisionMesh(V0, E, F)
         ours = diffipc.compute_collision_free_stepsize(ours_mesh, V0, V1, min_distance=min_distance)
         theirs = ipctk.compute_collision_free_stepsize(theirs_mesh, V0, V1, min_distance=min_distance)
-        yield (f"collision-free step, {name}, dmin {min_distance:g}: {ours:.6f} vs {theirs:.6f}",
+        yield ("step size", f"collision-free step, {name}, dmin {min_distance:g}: {ours:.6f} vs {theirs:.6f}",
                lambda: diffipc.compute_collision_free_stepsize(ours_mesh, V0, V1, min_distance=min_distance),
                lambda: ipctk.compute_collision_free_stepsize(theirs_mesh, V0, V1, min_distance=min_distance))
         # ipctk assumes an intersection-free start; diffipc checks it unless told not to.
-        yield ("  same, check_intersections=False",
+        yield ("step size", f"  same, check_intersections=False",
                lambda: diffipc.compute_collision_free_stepsize(ours_mesh, V0, V1, min_distance=min_distance,
                                                                check_intersections=False),
                lambda: ipctk.compute_collision_free_stepsize(theirs_mesh, V0, V1, min_distance=min_distance))
@@ -214,12 +255,13 @@ def additive_ccd_rows():
         hits = [fn(*points)[0] for fn, points in calls[label]]
         false_positives = sum(hit and not truth for hit, (_, _, truth) in zip(hits, queries))
         false_negatives = sum(truth and not hit for hit, (_, _, truth) in zip(hits, queries))
-        print(f"AdditiveCCD query set: {label} {false_positives} false positives, {false_negatives} false negatives")
+        print(f"AdditiveCCD query set: {label} {false_positives} false positives, {false_negatives} false negatives",
+              file=sys.stderr)
 
     def run(label):
         return lambda: [fn(*points) for fn, points in calls[label]]
 
-    yield f"AdditiveCCD, {len(queries)} benchmark queries", run("diffipc"), run("ipctk")
+    yield "CCD", f"AdditiveCCD, {len(queries)} benchmark queries", run("diffipc"), run("ipctk")
 
 
 def ccd_query_rows():
@@ -236,7 +278,7 @@ def ccd_query_rows():
             assert negatives == 0, (lib.__name__, kind, negatives)
             counts[lib.__name__] = sum(h and not t for h, (_, t) in zip(hits, of_kind))
         ours_fn, theirs_fn = diffipc.TightInclusionCCD(), ipctk.TightInclusionCCD()
-        yield (f"ccd queries {kind} x{len(of_kind)}, false positives {counts['diffipc']} vs {counts['ipctk']}",
+        yield ("CCD", f"ccd queries {kind} x{len(of_kind)}, false positives {counts['diffipc']} vs {counts['ipctk']}",
                lambda f=getattr(ours_fn, method), q=of_kind: [f(*p) for p, _ in q],
                lambda f=getattr(theirs_fn, method), q=of_kind: [f(*p) for p, _ in q])
 
@@ -258,25 +300,48 @@ def main():
         return not args.filter or any(f in name for f in args.filter)
 
     rng = np.random.default_rng(0)
-    print(f"threads: diffipc (rayon) {os.environ.get('RAYON_NUM_THREADS', 'all cores')}, "
-          f"ipctk {ipctk.get_num_threads()}; {os.cpu_count()} cores")
-    print(f"{'operation':60} {'diffipc ms':>11} {'ipctk ms':>10} {'ratio':>7}")
+    threads = (f"threads: diffipc (rayon) {os.environ.get('RAYON_NUM_THREADS', 'all cores')}, "
+               f"ipctk {ipctk.get_num_threads()}; {os.cpu_count()} cores; load average before "
+               + " ".join(f"{x:.2f}" for x in os.getloadavg()))
     ipctk.set_logger_level(ipctk.LoggerLevel.error)
+    results = []  # (area, name, diffipc ms, ipctk ms)
+
+    def record(area, name, ours, theirs):
+        results.append((area, name, ours, theirs))
+        print(f"{name:72} {ours:11.3f} {theirs:10.3f} {theirs / ours:7.2f}", file=sys.stderr, flush=True)
+
     for name, call_args in ([] if args.ccd else rows(rng)):
         if not wanted(name):
             continue
         fname = name.split(" ")[0]
         ours = median_time(getattr(diffipc, fname), call_args) * 1e3
         theirs = median_time(getattr(ipctk, fname), call_args) * 1e3
-        print(f"{name + f' x{len(call_args)}':60} {ours:11.3f} {theirs:10.3f} {theirs / ours:7.2f}")
+        record("kernels (per call)", name + f" x{len(call_args)}", ours, theirs)
     scene_list = [] if args.ccd else scene_rows()
     for rows_of in (scene_list, ccd_query_rows(), additive_ccd_rows(), ccd_rows()):
-        for name, ours_fn, theirs_fn in rows_of:
+        for area, name, ours_fn, theirs_fn in rows_of:
             if not wanted(name):
                 continue
-            ours, theirs = median_call(ours_fn) * 1e3, median_call(theirs_fn) * 1e3
-            print(f"{name:60} {ours:11.3f} {theirs:10.3f} {theirs / ours:7.2f}", flush=True)
+            record(area, name, median_call(ours_fn) * 1e3, median_call(theirs_fn) * 1e3)
+    print_table(results, threads + "; after " + " ".join(f"{x:.2f}" for x in os.getloadavg()))
 
+
+AREAS = ["kernels (per call)", "collisions", "potentials", "friction", "CCD", "step size", "input layout"]
+
+
+def print_table(results, header):
+    """The one summary table: rows grouped by area, each area closed by its geometric-mean ratio."""
+    print(f"diffipc {diffipc.__version__} beside ipctk {getattr(ipctk, '__version__', '1.6.1')}, median of "
+          f"{REPEATS} repeats; ratio = ipctk / diffipc (> 1: diffipc faster)")
+    print(header)
+    print(f"{'area':20} {'operation':72} {'diffipc ms':>11} {'ipctk ms':>10} {'ratio':>7}")
+    for area in AREAS:
+        of_area = [r for r in results if r[0] == area]
+        for _, name, ours, theirs in of_area:
+            print(f"{area:20} {name:72} {ours:11.3f} {theirs:10.3f} {theirs / ours:7.2f}")
+        if of_area:
+            mean = math.exp(statistics.fmean(math.log(t / o) for _, _, o, t in of_area))
+            print(f"{area:20} {'geometric mean of ' + str(len(of_area)) + ' ratios':72} {'':11} {'':10} {mean:7.2f}")
 
 if __name__ == "__main__":
     main()
