@@ -104,10 +104,30 @@ pub fn positions_view<'py>(name: &str, obj: &Bound<'py, PyAny>, dims: &[usize]) 
     }
     // numpy's `as_slice` also accepts Fortran-contiguous data (in column order), so the row-major
     // layout is checked here; anything else is copied in row-major order.
-    let converted = if array.is_c_contiguous() { None } else { Some(array.as_array().iter().copied().collect()) };
+    let converted = if array.is_c_contiguous() { None } else { Some(row_major(&array, rows, cols)) };
     let values = Positions { array, converted };
     diffipc::error::check_finite(name, &values).map_err(crate::convert::to_py_err)?;
     Ok((values, cols))
+}
+
+/// The (rows, cols) array's values in row-major order. A Fortran-ordered array is transposed
+/// from its column-major memory and rows with contiguous entries (row-strided views) are copied
+/// a row at a time: both several times faster than an element-wise strided iteration.
+fn row_major(array: &numpy::PyReadonlyArray2<'_, f64>, rows: usize, cols: usize) -> Vec<f64> {
+    let mut out = Vec::with_capacity(rows * cols);
+    if let (true, Ok(column_major)) = (array.is_fortran_contiguous(), array.as_slice()) {
+        for i in 0..rows {
+            out.extend((0..cols).map(|j| column_major[j * rows + i]));
+        }
+        return out;
+    }
+    for row in array.as_array().rows() {
+        match row.as_slice() {
+            Some(values) => out.extend_from_slice(values),
+            None => out.extend(row.iter().copied()),
+        }
+    }
+    out
 }
 
 /// Reads an (N, d) array of finite coordinates (any real dtype and memory order) as an owned
