@@ -553,6 +553,28 @@ def test_simulator_inputs(simulator, x, v, fixed, density, bad_steps):
     simulator.set_state(*before)
 
 
+@pytest.fixture(scope="module")
+def rollout(simulator):
+    sim = diffipc.Simulator(simulator.mesh, NeoHookean(1e5, 0.4), diffipc.IPCImplicitEulerSolver(ground_height=-0.0502))
+    return sim, sim.rollout(2)
+
+
+@FEW
+@given(positions, positions, hnp.arrays(np.float64, hnp.array_shapes(min_dims=0, max_dims=4, max_side=9), elements=floats))
+def test_rollout_inputs(rollout, dx, dv, frames):
+    sim, r = rollout
+    for args in ((dx, dv), (frames, None), (None, frames), (frames, frames)):
+        survives(r.backward, *args)
+    before = (sim.positions.copy(), sim.velocities.copy())
+    for steps, forces in ((2, frames), (1, dx)):
+        try:
+            sim.rollout(steps, forces=forces)
+        except (ValueError, TypeError) as error:  # refused before any step: nothing changed
+            assert str(error)
+            np.testing.assert_array_equal(sim.positions, before[0])
+        sim.set_state(*before)
+
+
 # ------------------------------------------------------------------------------ verification
 
 @FEW
@@ -627,6 +649,7 @@ COVERED = {
     "FrictionPotential.force_jacobian",
     "VertexRepulsion", "VertexRepulsion.pairs", "VertexRepulsion.energy", "VertexRepulsion.forces",
     "IPCImplicitEulerSolver", "Simulator", "Simulator.set_state", "Simulator.fix_vertices", "Simulator.rollout",
+    "Rollout", "Rollout.backward",
     # diffipc.mesh
     "mesh.TetrahedralMesh", "mesh.TetrahedralMesh.create_cube", "mesh.TetrahedralMesh.create_box",
     "mesh.TetrahedralMesh.create_beam", "mesh.TetrahedralMesh.from_surface",
