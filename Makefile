@@ -4,8 +4,8 @@ SHELL := /bin/bash
 PYTHON ?= python3
 VENV := $(CURDIR)/.venv
 PY := $(VENV)/bin/python
-STAMP := $(VENV)/.installed-v2
-PY_DEPS := maturin numpy scipy pytest hypothesis meshio tqdm ipctk==1.6.1
+STAMP := $(VENV)/.installed-v3
+PY_DEPS := maturin numpy scipy pytest hypothesis meshio tqdm matplotlib ipctk==1.6.1
 # Proptest cases per property; raise it for a deeper run: make test PROPTEST_CASES=2000
 PROPTEST_CASES ?= 64
 export PROPTEST_CASES

@@ -9,6 +9,7 @@ from ._core import *  # noqa: F401,F403
 from ._core import __version__  # noqa: F401
 from . import verify  # noqa: F401
 from . import collision, material, mesh  # noqa: F401,E402
+from . import losses, optim  # noqa: F401,E402
 from ._distance import edge_edge_mollifier, point_plane_distance, point_plane_distance_gradient, point_plane_distance_hessian  # noqa: F401,E402
 
 

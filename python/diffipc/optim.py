@@ -285,3 +285,341 @@ def _free_gradient(x, grad, box):
     lower, upper = box
     blocked = ((x <= lower) & (grad > 0)) | ((x >= upper) & (grad < 0))
     return np.where(blocked, 0.0, grad)
+
+
+# ---------------------------------------------------------------------------------------------
+# Helpers over simulators
+
+
+def _simulator_parts(sim) -> Tuple[Any, Any, Any, float, dict]:
+    """(mesh, material, solver, density, state) of ``sim``, as it pickles: a copy is
+    ``Simulator._from_state(*parts)``, with the same fixed vertices, held external forces,
+    time and (adaptive) barrier stiffness."""
+    from ._core import Simulator
+
+    if not isinstance(sim, Simulator):
+        raise ValueError(f"sim: expected a diffipc.Simulator, got {type(sim).__name__}")
+    _, (mesh, material, solver, density, state) = sim.__reduce__()
+    return mesh, material, solver, float(density), dict(state)
+
+
+def _with_parameters(material, youngs_modulus, poissons_ratio):
+    """A material of ``material``'s class, model and derivatives with other parameters."""
+    cls, args = material.__reduce__()
+    args = list(args)
+    if isinstance(youngs_modulus, np.ndarray):
+        youngs_modulus = youngs_modulus.tolist()
+    args[-3], args[-2] = youngs_modulus, poissons_ratio
+    return cls(*args)
+
+
+def face_adjacent_tetrahedra(tetrahedra: ArrayLike) -> np.ndarray:
+    """The pairs (a, b), a < b, of tetrahedra (T, 4) sharing a triangle face, as (P, 2) int64."""
+    tets = np.asarray(tetrahedra, dtype=np.int64)
+    if tets.ndim != 2 or tets.shape[1] != 4:
+        raise ValueError(f"tetrahedra: expected shape (T, 4), got {tets.shape}")
+    faces = np.sort(tets[:, [[1, 2, 3], [0, 2, 3], [0, 1, 3], [0, 1, 2]]], axis=2).reshape(-1, 3)
+    owner = np.repeat(np.arange(len(tets)), 4)
+    order = np.lexsort(faces.T[::-1])
+    faces, owner = faces[order], owner[order]
+    same = np.all(faces[1:] == faces[:-1], axis=1)
+    pairs = np.stack([owner[:-1][same], owner[1:][same]], axis=1)
+    return np.sort(pairs, axis=1)
+
+
+def _rollout_positions_gradient(loss, rollout, shape):
+    value, grad = loss(rollout)
+    grad = np.asarray(grad, dtype=float)
+    if grad.shape != shape:
+        raise ValueError(f"loss: returned dloss_dpositions of shape {grad.shape}, expected {shape}")
+    return float(value), grad
+
+
+# ---------------------------------------------------------------------------------------------
+# Material fitting
+
+
+@dataclasses.dataclass
+class MaterialFit:
+    """The outcome of :func:`fit_material`: the recovered ``youngs_modulus`` (Pa; a float, or
+    one per tetrahedron) and ``poissons_ratio``, the ``material`` built from them, the
+    ``rollout`` of the best evaluation and the :class:`OptimizeResult` ``result`` (over the
+    variables log E and nu)."""
+
+    youngs_modulus: Any
+    poissons_ratio: float
+    material: Any
+    rollout: Any
+    result: OptimizeResult
+
+
+_MATERIAL_PARAMS = ("youngs_modulus", "poissons_ratio")
+
+
+def fit_material(
+    sim,
+    observed_positions: ArrayLike,
+    params: Sequence[str] = ("youngs_modulus", "poissons_ratio"),
+    initial: Optional[dict] = None,
+    per_element: bool = False,
+    smoothness: float = 0.0,
+    loss: Any = "mse",
+    method: str = "L-BFGS-B",
+    max_iterations: int = 100,
+    tol: Optional[float] = None,
+    progress: Optional[bool] = None,
+    callback: Optional[Callable[[np.ndarray, float, np.ndarray], Optional[bool]]] = None,
+    poissons_ratio_bounds: Tuple[float, float] = (-0.9, 0.49),
+    learning_rate: float = 0.05,
+) -> MaterialFit:
+    """Fits Young's modulus E and Poisson's ratio nu of ``sim``'s material so that a rollout
+    from ``sim``'s current state (its positions, velocities, fixed vertices, held external
+    forces; ``sim`` itself is not advanced) reproduces ``observed_positions`` (T+1, N, 3),
+    entry 0 the start state (not fitted).
+
+    ``params``: which of "youngs_modulus" and "poissons_ratio" to fit; the others keep the
+    values of ``initial`` or of ``sim.material``. ``initial``: a dict of start values (None:
+    the material's). The variables are log E (E > 0 throughout; one per tetrahedron when
+    ``per_element``, with the smoothness term
+    :math:`s \\sum_{(a, b)} (\\log E_a - \\log E_b)^2` over the tetrahedra sharing a face,
+    ``s = smoothness``) and nu, bounded to ``poissons_ratio_bounds`` inside (-1, 0.5).
+
+    ``loss``: "mse", the mean squared error of frames 1..T divided by the observed trajectory's
+    mean squared displacement from its start
+    :math:`\\sum_{k \\ge 1, i} \\|x_{ik} - o_{ik}\\|^2 / \\sum_{k \\ge 1, i} \\|o_{ik} - o_{i0}\\|^2`
+    (dimensionless, 1 for a body that does not move), or a callable
+    ``loss(rollout) -> (value, dloss_dpositions)``. ``method``, ``max_iterations``, ``tol``,
+    ``progress``, ``callback``, ``learning_rate``: as in :func:`minimize`.
+
+    The barrier stiffness and the lagged friction's contact set are held fixed by the gradient:
+    use a fixed ``barrier_stiffness`` for a scene with contact. A rollout that fails
+    (RuntimeError) stops the fit with that error."""
+    from ._core import Simulator
+
+    mesh, material, solver, density, state = _simulator_parts(sim)
+    try:
+        observed = np.asarray(observed_positions, dtype=float)
+    except (TypeError, ValueError) as error:
+        raise ValueError(f"observed_positions: expected an array (T+1, N, 3) ({error})") from None
+    n = mesh.num_vertices
+    if observed.ndim != 3 or observed.shape[1:] != (n, 3) or observed.shape[0] < 2:
+        raise ValueError(f"observed_positions: expected shape (T+1, {n}, 3) with T >= 1, got {observed.shape}")
+    if not np.all(np.isfinite(observed)):
+        raise ValueError("observed_positions: contains NaN or infinity")
+    num_steps = observed.shape[0] - 1
+    if isinstance(params, str):
+        params = (params,)
+    params = tuple(params)
+    if not params or any(p not in _MATERIAL_PARAMS for p in params) or len(set(params)) != len(params):
+        raise ValueError(f"params: expected a non-empty subset of {_MATERIAL_PARAMS}, got {params!r}")
+    if not (isinstance(smoothness, (int, float)) and math.isfinite(smoothness) and smoothness >= 0):
+        raise ValueError(f"smoothness: expected a finite number >= 0, got {smoothness!r}")
+    low_nu, high_nu = (float(b) for b in poissons_ratio_bounds)
+    if not -1.0 < low_nu <= high_nu < 0.5:
+        raise ValueError(f"poissons_ratio_bounds: expected -1 < low <= high < 0.5, got {poissons_ratio_bounds!r}")
+    initial = dict(initial or {})
+    unknown = set(initial) - set(_MATERIAL_PARAMS)
+    if unknown:
+        raise ValueError(f"initial: unknown parameters {sorted(unknown)}; expected keys of {_MATERIAL_PARAMS}")
+    num_tets = mesh.num_elements
+    e0 = np.asarray(initial.get("youngs_modulus", material.youngs_modulus), dtype=float)
+    nu0 = np.asarray(initial.get("poissons_ratio", material.poissons_ratio), dtype=float)
+    if per_element and "youngs_modulus" not in params:
+        raise ValueError("per_element: fits one Young's modulus per tetrahedron; add 'youngs_modulus' to params")
+    e_shape = (num_tets,) if per_element else ()
+    if e0.shape not in ((), e_shape) or not np.all(np.isfinite(e0)) or np.any(e0 <= 0):
+        raise ValueError(f"initial: youngs_modulus must be positive, a number{' or one per tetrahedron' if per_element else ''}"
+                         f", got shape {e0.shape}")
+    if nu0.shape != () and np.ptp(nu0) == 0:
+        nu0 = nu0.reshape(-1)[0]
+    if nu0.shape != () or not low_nu <= float(nu0) <= high_nu:
+        raise ValueError(f"initial: poissons_ratio must be one number in poissons_ratio_bounds, got {nu0!r}")
+    log_e0 = np.broadcast_to(np.log(e0), e_shape).copy().reshape(-1)
+    nu0 = float(nu0)
+    fit_e, fit_nu = "youngs_modulus" in params, "poissons_ratio" in params
+    pairs = face_adjacent_tetrahedra(mesh.tetrahedra) if per_element and smoothness > 0 else np.zeros((0, 2), int)
+
+    if isinstance(loss, str):
+        if loss != "mse":
+            raise ValueError(f"loss: expected \"mse\" or a callable loss(rollout) -> (value, dloss_dpositions), got {loss!r}")
+        scale = float(np.sum((observed[1:] - observed[0]) ** 2))
+        if not scale > 0:
+            raise ValueError("observed_positions: the observed body does not move; nothing to fit")
+
+        def loss_fn(rollout):
+            diff = np.asarray(rollout.positions) - observed
+            diff[0] = 0.0
+            return float(np.sum(diff * diff)) / scale, 2.0 * diff / scale
+    elif callable(loss):
+        loss_fn = loss
+    else:
+        raise ValueError(f"loss: expected \"mse\" or a callable, got {type(loss).__name__}")
+
+    def unpack(z):
+        log_e = z[: log_e0.size] if fit_e else log_e0
+        nu = z[-1] if fit_nu else nu0
+        e = np.exp(log_e)
+        return (e if per_element else float(e[0])), float(nu), log_e
+
+    best = {"value": np.inf, "rollout": None}
+
+    def fun_and_grad(z):
+        e, nu, log_e = unpack(z)
+        fitted = _with_parameters(material, e, nu)
+        simulator = Simulator._from_state(mesh, fitted, solver, density, state)
+        rollout = simulator.rollout(num_steps, progress=False)
+        value, dloss_dx = _rollout_positions_gradient(loss_fn, rollout, observed.shape)
+        grads = rollout.backward(dloss_dpositions=dloss_dx)
+        gradient = []
+        if fit_e:
+            g_e = np.asarray(grads["youngs_modulus"], dtype=float).reshape(-1)
+            if not per_element:
+                g_e = np.array([g_e.sum()])
+            g_log_e = g_e * np.exp(log_e)  # dL/dlog E = E dL/dE
+            if len(pairs):
+                diff = log_e[pairs[:, 0]] - log_e[pairs[:, 1]]
+                value += smoothness * float(diff @ diff)
+                np.add.at(g_log_e, pairs[:, 0], 2.0 * smoothness * diff)
+                np.add.at(g_log_e, pairs[:, 1], -2.0 * smoothness * diff)
+            gradient.append(g_log_e)
+        if fit_nu:
+            gradient.append([float(np.sum(grads["poissons_ratio"]))])
+        if value < best["value"]:
+            best.update(value=value, rollout=rollout)
+        return value, np.concatenate(gradient)
+
+    z0, bounds = [], []
+    if fit_e:
+        z0.extend(log_e0)
+        bounds.extend([(None, None)] * log_e0.size)
+    if fit_nu:
+        z0.append(nu0)
+        bounds.append((low_nu, high_nu))
+    result = minimize(fun_and_grad, np.array(z0), method=method, bounds=bounds, callback=callback,
+                      max_iterations=max_iterations, tol=tol, progress=progress, learning_rate=learning_rate)
+    e, nu, _ = unpack(result.x)
+    return MaterialFit(youngs_modulus=e, poissons_ratio=nu, material=_with_parameters(material, e, nu),
+                       rollout=best["rollout"], result=result)
+
+
+# ---------------------------------------------------------------------------------------------
+# Trajectory optimisation
+
+
+@dataclasses.dataclass
+class TrajectoryResult:
+    """The outcome of :func:`optimize_trajectory`: ``initial_velocity`` (m/s; (3,) uniform or
+    (N, 3) per vertex) or ``forces`` (N; (T, 3) total force per step or (T, N, 3) per vertex
+    and step: the control's shape), the ``rollout`` of the best evaluation and the
+    :class:`OptimizeResult` ``result``."""
+
+    controls: str
+    initial_velocity: Optional[np.ndarray]
+    forces: Optional[np.ndarray]
+    rollout: Any
+    result: OptimizeResult
+
+
+def optimize_trajectory(
+    sim,
+    loss: Callable[[Any], Tuple[float, ArrayLike]],
+    num_steps: int,
+    controls: str = "initial_velocity",
+    per_vertex: bool = False,
+    initial: Optional[ArrayLike] = None,
+    regularization: float = 0.0,
+    method: str = "L-BFGS-B",
+    bounds: Any = None,
+    max_iterations: int = 100,
+    tol: Optional[float] = None,
+    progress: Optional[bool] = None,
+    callback: Optional[Callable[[np.ndarray, float, np.ndarray], Optional[bool]]] = None,
+    learning_rate: float = 1e-2,
+) -> TrajectoryResult:
+    """Finds the controls of a ``num_steps`` rollout from ``sim``'s current state (``sim``
+    itself is not advanced) that minimise ``loss(rollout) -> (value, dloss_dpositions)``
+    (e.g. ``lambda r: diffipc.losses.centroid_distance(r, target)``) plus
+    ``regularization`` :math:`\\cdot \\frac12 \\|u\\|^2` of the control vector u.
+
+    ``controls="initial_velocity"``: the start velocity of the free vertices, one 3-vector for
+    the whole body (m/s; ``per_vertex=True``: one per vertex, (N, 3)); the start positions are
+    ``sim``'s. ``controls="forces"``: external forces (N) added to ``sim``'s held ones at every
+    step: one total force per step (T, 3) spread over the vertices in proportion to their
+    masses (a uniform acceleration), or (``per_vertex=True``) one per vertex and step
+    (T, N, 3). ``initial``: the start controls in that shape (None: ``sim``'s velocity of the
+    first free vertex, or zero forces). ``bounds`` apply to the flattened controls.
+    ``method``, ``max_iterations``, ``tol``, ``progress``, ``callback``, ``learning_rate``:
+    as in :func:`minimize`; ``tol`` is absolute for Adam and relative to max(|f|, 1) for
+    L-BFGS-B's decrease test, so a loss far below 1 needs a small ``tol`` (or a scaled loss).
+
+    The adjoint holds the barrier stiffness and the lagged friction's contact set fixed: a
+    scene with contact should use a fixed ``barrier_stiffness``."""
+    from ._core import Simulator
+
+    mesh, material, solver, density, state = _simulator_parts(sim)
+    if not callable(loss):
+        raise ValueError(f"loss: expected a callable loss(rollout) -> (value, dloss_dpositions), got {type(loss).__name__}")
+    if isinstance(num_steps, bool) or not isinstance(num_steps, (int, np.integer)) or num_steps < 1:
+        raise ValueError(f"num_steps: expected an integer >= 1, got {num_steps!r}")
+    if controls not in ("initial_velocity", "forces"):
+        raise ValueError(f"controls: expected \"initial_velocity\" or \"forces\", got {controls!r}")
+    if not (isinstance(regularization, (int, float)) and math.isfinite(regularization) and regularization >= 0):
+        raise ValueError(f"regularization: expected a finite number >= 0, got {regularization!r}")
+    n = mesh.num_vertices
+    fixed = np.asarray(state["fixed_vertices"], dtype=np.int64)
+    free = np.ones(n, dtype=bool)
+    free[fixed] = False
+    if controls == "initial_velocity":
+        shape = (n, 3) if per_vertex else (3,)
+        velocities = np.asarray(state["velocities"], dtype=float)
+        default = velocities if per_vertex else (velocities[free][0] if free.any() else np.zeros(3))
+    else:
+        shape = (num_steps, n, 3) if per_vertex else (num_steps, 3)
+        default = np.zeros(shape)
+    u0 = default if initial is None else initial
+    try:
+        u0 = np.array(u0, dtype=float)
+    except (TypeError, ValueError) as error:
+        raise ValueError(f"initial: expected an array of shape {shape} ({error})") from None
+    if u0.shape != shape or not np.all(np.isfinite(u0)):
+        raise ValueError(f"initial: expected finite controls of shape {shape}, got shape {u0.shape}")
+    held_forces = np.asarray(state["external_forces"], dtype=float)
+    masses = np.asarray(sim.masses, dtype=float)
+    share = masses / masses.sum()  # the fraction of a total force on each vertex
+    positions_shape = (num_steps + 1, n, 3)
+    best = {"value": np.inf, "rollout": None}
+
+    def fun_and_grad(u):
+        controls_u = u.reshape(shape)
+        start = dict(state)
+        forces = None
+        if controls == "initial_velocity":
+            v = np.broadcast_to(controls_u, (n, 3)).copy()
+            v[~free] = 0.0
+            start["velocities"] = v
+        elif per_vertex:
+            forces = held_forces[None] + controls_u
+        else:
+            forces = held_forces[None] + controls_u[:, None, :] * share[None, :, None]
+        simulator = Simulator._from_state(mesh, material, solver, density, start)
+        rollout = simulator.rollout(num_steps, forces=forces, progress=False)
+        value, dloss_dx = _rollout_positions_gradient(loss, rollout, positions_shape)
+        grads = rollout.backward(dloss_dpositions=dloss_dx)
+        if controls == "initial_velocity":
+            g = np.asarray(grads["initial_velocities"], dtype=float).copy()
+            g[~free] = 0.0
+            g = g if per_vertex else g.sum(axis=0)
+        else:
+            g = np.asarray(grads["external_forces"], dtype=float)
+            g = g if per_vertex else np.einsum("tnc,n->tc", g, share)
+        g = g.reshape(-1) + regularization * u
+        value += 0.5 * regularization * float(u @ u)
+        if value < best["value"]:
+            best.update(value=value, rollout=rollout)
+        return value, g
+
+    result = minimize(fun_and_grad, u0.reshape(-1), method=method, bounds=bounds, callback=callback,
+                      max_iterations=max_iterations, tol=tol, progress=progress, learning_rate=learning_rate)
+    u = result.x.reshape(shape)
+    return TrajectoryResult(controls=controls, initial_velocity=u if controls == "initial_velocity" else None,
+                            forces=u if controls == "forces" else None, rollout=best["rollout"], result=result)

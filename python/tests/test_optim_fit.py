@@ -1,0 +1,129 @@
+"""diffipc.optim.fit_material and optimize_trajectory on small cubes, with gradients from
+Rollout.backward: the material of a hanging cube is recovered from its trajectory, and a
+thrown cube lands its centroid on a target after touching the ground."""
+
+import numpy as np
+import pytest
+
+import diffipc
+from diffipc import losses, optim
+from diffipc.material import NeoHookean
+from diffipc.mesh import TetrahedralMesh
+
+
+def hanging_cube(youngs_modulus, poissons_ratio, dt=0.01):
+    """A 10 cm cube (resolution 2) hanging from its fixed top vertices, at rest."""
+    mesh = TetrahedralMesh.create_cube(2, 0.1)
+    solver = diffipc.IPCImplicitEulerSolver(dt=dt, newton_tolerance=1e-8)
+    sim = diffipc.Simulator(mesh, NeoHookean(youngs_modulus=youngs_modulus, poissons_ratio=poissons_ratio), solver,
+                            density=1000.0)
+    y = np.asarray(mesh.vertices)[:, 1]
+    sim.fix_vertices(np.flatnonzero(np.isclose(y, y.max())))
+    return sim
+
+
+def test_face_adjacent_tetrahedra_of_two_tets_sharing_a_face():
+    tets = np.array([[0, 1, 2, 3], [1, 2, 3, 4], [4, 5, 6, 7]])
+    assert optim.face_adjacent_tetrahedra(tets).tolist() == [[0, 1]]
+    mesh = TetrahedralMesh.create_cube(2, 0.1)
+    pairs = optim.face_adjacent_tetrahedra(mesh.tetrahedra)
+    # Every tetrahedron has 4 faces: the ones not on the boundary are shared by exactly two.
+    interior_faces = 4 * mesh.num_elements - len(mesh.boundary_faces)
+    assert len(pairs) * 2 == interior_faces
+    assert len(np.unique(pairs, axis=0)) == len(pairs)
+
+
+def test_fit_material_recovers_youngs_modulus_and_poissons_ratio():
+    steps = 30
+    observed = hanging_cube(1e5, 0.4).rollout(steps).positions
+    sim = hanging_cube(5e5, 0.3)
+    before = sim.positions.copy()
+    fit = optim.fit_material(sim, observed, max_iterations=50, tol=1e-14, progress=False)
+    assert fit.youngs_modulus == pytest.approx(1e5, rel=1e-2), fit.result
+    assert fit.poissons_ratio == pytest.approx(0.4, rel=1e-2), fit.result
+    assert np.array_equal(sim.positions, before) and sim.num_steps == 0  # sim itself not advanced
+    assert fit.result.history.loss[-1] < 1e-2 * fit.result.history.loss[0]
+    assert isinstance(fit.material, NeoHookean)
+
+
+def test_fit_material_per_element_with_smoothness_lowers_the_loss():
+    steps = 10
+    observed = hanging_cube(1e5, 0.4).rollout(steps).positions
+    sim = hanging_cube(5e5, 0.4)
+    fit = optim.fit_material(sim, observed, params=("youngs_modulus",), per_element=True, smoothness=1e-2,
+                             max_iterations=5, progress=False)
+    e = np.asarray(fit.youngs_modulus)
+    assert e.shape == (sim.mesh.num_elements,)
+    assert fit.result.fun < 0.1 * fit.result.history.loss[0]
+    assert np.all(e < 5e5)
+
+
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        ({"params": ("density",)}, "params"),
+        ({"initial": {"youngs_modulus": -1.0}}, "initial"),
+        ({"initial": {"shear": 1.0}}, "initial"),
+        ({"smoothness": -1.0}, "smoothness"),
+        ({"loss": "l1"}, "loss"),
+        ({"poissons_ratio_bounds": (0.0, 0.6)}, "poissons_ratio_bounds"),
+        ({"observed_positions": np.zeros((1, 27, 3))}, "observed_positions"),
+        ({"sim": "cube"}, "sim"),
+    ],
+)
+def test_fit_material_bad_input_raises_value_error_naming_the_argument(kwargs, name):
+    sim = hanging_cube(1e5, 0.4)
+    args = {"sim": sim, "observed_positions": np.zeros((3, 27, 3)) + sim.positions, **kwargs}
+    with pytest.raises(ValueError, match=name):
+        optim.fit_material(**args)
+
+
+def ground_cube():
+    """A 10 cm cube (resolution 2) 1 cm above the ground, frictionless, with a fixed barrier
+    stiffness (the adjoint holds the stiffness fixed, so the objective is what it differentiates)."""
+    mesh = TetrahedralMesh.create_cube(2, 0.1)
+    solver = diffipc.IPCImplicitEulerSolver(dt=0.01, ground_height=-0.06, barrier_stiffness=1e3,
+                                            newton_tolerance=1e-8)
+    return diffipc.Simulator(mesh, NeoHookean(youngs_modulus=1e5, poissons_ratio=0.4), solver, density=1000.0)
+
+
+def test_optimize_trajectory_throws_a_cube_onto_a_target_past_a_ground_contact():
+    steps = 30
+    reference = ground_cube()
+    reference.velocities = np.tile([1.0, 1.0, 0.5], (reference.mesh.num_vertices, 1))
+    target = reference.rollout(steps).positions[-1].mean(axis=0)
+    sim = ground_cube()
+    diagonal = np.linalg.norm(np.ptp(np.asarray(sim.mesh.vertices), axis=0))
+    result = optim.optimize_trajectory(sim, lambda r: losses.centroid_distance(r, target), steps,
+                                       initial=[0.0, 0.5, 0.0], max_iterations=50, tol=1e-16, progress=False)
+    centroid = result.rollout.positions[-1].mean(axis=0)
+    assert np.linalg.norm(centroid - target) <= 1e-3 * diagonal, (result.initial_velocity, result.result)
+    assert any(d["num_collisions"] > 0 for d in result.rollout.diagnostics)
+    assert result.initial_velocity.shape == (3,)
+
+
+def test_optimize_trajectory_with_forces_lowers_the_loss():
+    steps = 5
+    sim = ground_cube()
+    target = sim.positions.mean(axis=0) + [0.01, 0.0, 0.0]
+    result = optim.optimize_trajectory(sim, lambda r: losses.centroid_distance(r, target), steps, controls="forces",
+                                       max_iterations=10, tol=1e-16, progress=False)
+    assert result.forces.shape == (steps, 3)
+    assert result.result.fun < 1e-2 * result.result.history.loss[0]
+
+
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        ({"controls": "torques"}, "controls"),
+        ({"num_steps": 0}, "num_steps"),
+        ({"initial": [1.0, 2.0]}, "initial"),
+        ({"loss": 3}, "loss"),
+        ({"regularization": -1.0}, "regularization"),
+    ],
+)
+def test_optimize_trajectory_bad_input_raises_value_error_naming_the_argument(kwargs, name):
+    args = {"sim": ground_cube(), "loss": lambda r: losses.centroid_distance(r, [0.0, 0.0, 0.0]), "num_steps": 2,
+            **kwargs}
+    with pytest.raises(ValueError, match=name):
+        optim.optimize_trajectory(**args)
