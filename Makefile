@@ -39,6 +39,7 @@ demo: develop-release
 	cargo run --release --example verify_derivatives
 	$(PY) python/examples/distances_and_barriers.py
 	$(PY) python/examples/drop_cube.py
+	$(PY) python/examples/fit_material.py
 
 bench: develop-release
 	cargo bench --bench kernels --bench broad_phase

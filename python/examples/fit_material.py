@@ -37,7 +37,7 @@ def hanging_cube(youngs_modulus, poissons_ratio, resolution=2, dt=0.01):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--steps", type=int, default=30, help="time steps of 10 ms observed (default 30)")
+    parser.add_argument("--steps", type=int, default=10, help="time steps of 10 ms observed (default 10)")
     parser.add_argument("--iterations", type=int, default=50, help="L-BFGS-B iterations at most (default 50)")
     parser.add_argument("--out", default=os.path.join(tempfile.gettempdir(), "diffipc_fit_material"),
                         help="directory of the picture")

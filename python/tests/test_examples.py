@@ -2,13 +2,25 @@
 
 import pathlib
 import runpy
+import sys
 
 import pytest
 
 EXAMPLES = sorted((pathlib.Path(__file__).parent.parent / "examples").glob("*.py"))
 
+# The optimisation examples, shortened: this test checks that they run and draw, not that
+# they converge (python/tests/test_optim_fit.py does, on the same scenes).
+QUICK = {
+    "fit_material.py": ["--steps", "4", "--iterations", "2"],
+    "throw_cube.py": ["--steps", "4", "--iterations", "2"],
+}
+
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=[p.name for p in EXAMPLES])
-def test_example_runs(path, capsys):
+def test_example_runs(path, capsys, monkeypatch, tmp_path):
+    if path.name in QUICK:
+        monkeypatch.setattr(sys, "argv", [str(path), *QUICK[path.name], "--out", str(tmp_path)])
     runpy.run_path(str(path), run_name="__main__")
     assert capsys.readouterr().out
+    if path.name in QUICK:
+        assert (tmp_path / path.name.replace(".py", ".png")).stat().st_size > 0

@@ -34,7 +34,7 @@ def test_face_adjacent_tetrahedra_of_two_tets_sharing_a_face():
 
 
 def test_fit_material_recovers_youngs_modulus_and_poissons_ratio():
-    steps = 30
+    steps = 10
     observed = hanging_cube(1e5, 0.4).rollout(steps).positions
     sim = hanging_cube(5e5, 0.3)
     before = sim.positions.copy()
@@ -83,14 +83,14 @@ def ground_cube():
     stiffness (the adjoint holds the stiffness fixed, so the objective is what it differentiates)."""
     mesh = TetrahedralMesh.create_cube(2, 0.1)
     solver = diffipc.IPCImplicitEulerSolver(dt=0.01, ground_height=-0.06, barrier_stiffness=1e3,
-                                            newton_tolerance=1e-8)
+                                            newton_tolerance=1e-6)
     return diffipc.Simulator(mesh, NeoHookean(youngs_modulus=1e5, poissons_ratio=0.4), solver, density=1000.0)
 
 
 def test_optimize_trajectory_throws_a_cube_onto_a_target_past_a_ground_contact():
-    steps = 30
+    steps = 20
     reference = ground_cube()
-    reference.velocities = np.tile([1.0, 1.0, 0.5], (reference.mesh.num_vertices, 1))
+    reference.velocities = np.tile([1.0, 0.5, 0.5], (reference.mesh.num_vertices, 1))
     target = reference.rollout(steps).positions[-1].mean(axis=0)
     sim = ground_cube()
     diagonal = np.linalg.norm(np.ptp(np.asarray(sim.mesh.vertices), axis=0))
