@@ -217,19 +217,20 @@ def minimize(
 def _lbfgsb(evaluate, evaluations, after_iteration, x0, box, max_iterations, tol, stopped):
     import scipy.optimize
 
-    evaluate(x0)
-    after_iteration(0)
-    if stopped():
-        return 0, False, "stopped by the callback"
-    cache = {}
+    cache = {}  # x's bytes -> index into evaluations: scipy asks for some points twice
 
     def fun(x):
-        key = x.tobytes()
+        key = np.asarray(x, dtype=float).tobytes()
         if key not in cache:
             evaluate(x)
             cache[key] = len(evaluations) - 1
         _, value, grad = evaluations[cache[key]]
         return value, grad
+
+    fun(x0)
+    after_iteration(0)
+    if stopped():
+        return 0, False, "stopped by the callback"
 
     def scipy_callback(xk):
         key = np.asarray(xk, dtype=float).tobytes()
