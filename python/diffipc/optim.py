@@ -428,8 +428,11 @@ def fit_material(
     if per_element and "youngs_modulus" not in params:
         raise ValueError("per_element: fits one Young's modulus per tetrahedron; add 'youngs_modulus' to params")
     e_shape = (num_tets,) if per_element else ()
+    if not per_element and e0.ndim == 1 and e0.size and np.ptp(e0) == 0:
+        e0 = e0[0]  # a per-element material with one value throughout
     if e0.shape not in ((), e_shape) or not np.all(np.isfinite(e0)) or np.any(e0 <= 0):
-        raise ValueError(f"initial: youngs_modulus must be positive, a number{' or one per tetrahedron' if per_element else ''}"
+        raise ValueError(f"initial: youngs_modulus must be positive, a number"
+                         f"{' or one per tetrahedron' if per_element else ' (per_element=True fits one per tetrahedron)'}"
                          f", got shape {e0.shape}")
     if nu0.shape != () and np.ptp(nu0) == 0:
         nu0 = nu0.reshape(-1)[0]
