@@ -548,7 +548,7 @@ def optimize_trajectory(
     ``controls="initial_velocity"``: the start velocity of the free vertices, one 3-vector for
     the whole body (m/s; ``per_vertex=True``: one per vertex, (N, 3)); the start positions are
     ``sim``'s. ``controls="forces"``: external forces (N) added to ``sim``'s held ones at every
-    step: one total force per step (T, 3) spread over the vertices in proportion to their
+    step: one total force per step (T, 3) spread over the free vertices in proportion to their
     masses (a uniform acceleration), or (``per_vertex=True``) one per vertex and step
     (T, N, 3). ``initial``: the start controls in that shape (None: ``sim``'s velocity of the
     first free vertex, or zero forces). ``bounds`` apply to the flattened controls.
@@ -588,8 +588,9 @@ def optimize_trajectory(
     if u0.shape != shape or not np.all(np.isfinite(u0)):
         raise ValueError(f"initial: expected finite controls of shape {shape}, got shape {u0.shape}")
     held_forces = np.asarray(state["external_forces"], dtype=float)
-    masses = np.asarray(sim.masses, dtype=float)
-    share = masses / masses.sum()  # the fraction of a total force on each vertex
+    # The fraction of a total force on each vertex: by mass over the free vertices.
+    masses = np.where(free, np.asarray(sim.masses, dtype=float), 0.0)
+    share = masses / masses.sum() if masses.sum() > 0 else masses
     positions_shape = (num_steps + 1, n, 3)
     best = {"value": np.inf, "rollout": None}
 
