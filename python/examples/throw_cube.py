@@ -55,7 +55,7 @@ def main():
     diagonal = np.linalg.norm(np.ptp(np.asarray(sim.mesh.vertices), axis=0))
     start = throw(START_VELOCITY, args.steps)
     found = diffipc.optim.optimize_trajectory(sim, lambda rollout: losses.centroid_distance(rollout, target), args.steps,
-                                              initial=START_VELOCITY, max_iterations=args.iterations, tol=1e-16)
+                                              initial=START_VELOCITY, max_iterations=args.iterations, tol=1e-10)
     result, rollout = found.result, found.rollout
     miss = np.linalg.norm(rollout.positions[-1].mean(axis=0) - target)
     contacts = sum(d["num_collisions"] > 0 for d in rollout.diagnostics)

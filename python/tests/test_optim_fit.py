@@ -46,16 +46,16 @@ def test_fit_material_recovers_youngs_modulus_and_poissons_ratio():
     assert isinstance(fit.material, NeoHookean)
 
 
-def test_fit_material_per_element_with_smoothness_lowers_the_loss():
-    steps = 10
+def test_fit_material_per_element_with_smoothness_recovers_a_uniform_modulus():
+    steps = 5
     observed = hanging_cube(1e5, 0.4).rollout(steps).positions
     sim = hanging_cube(5e5, 0.4)
     fit = optim.fit_material(sim, observed, params=("youngs_modulus",), per_element=True, smoothness=1e-2,
-                             max_iterations=5, progress=False)
+                             max_iterations=20, progress=False)
     e = np.asarray(fit.youngs_modulus)
     assert e.shape == (sim.mesh.num_elements,)
-    assert fit.result.fun < 0.1 * fit.result.history.loss[0]
-    assert np.all(e < 5e5)
+    assert np.allclose(e, 1e5, rtol=1e-2), (e.min(), e.max(), fit.result)
+    assert fit.poissons_ratio == 0.4  # not fitted: the material's
 
 
 @pytest.mark.parametrize(
@@ -95,7 +95,7 @@ def test_optimize_trajectory_throws_a_cube_onto_a_target_past_a_ground_contact()
     sim = ground_cube()
     diagonal = np.linalg.norm(np.ptp(np.asarray(sim.mesh.vertices), axis=0))
     result = optim.optimize_trajectory(sim, lambda r: losses.centroid_distance(r, target), steps,
-                                       initial=[0.0, 0.5, 0.0], max_iterations=50, tol=1e-16, progress=False)
+                                       initial=[0.0, 0.5, 0.0], max_iterations=50, tol=1e-10, progress=False)
     centroid = result.rollout.positions[-1].mean(axis=0)
     assert np.linalg.norm(centroid - target) <= 1e-3 * diagonal, (result.initial_velocity, result.result)
     assert any(d["num_collisions"] > 0 for d in result.rollout.diagnostics)
