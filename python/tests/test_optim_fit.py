@@ -127,3 +127,58 @@ def test_optimize_trajectory_bad_input_raises_value_error_naming_the_argument(kw
             **kwargs}
     with pytest.raises(ValueError, match=name):
         optim.optimize_trajectory(**args)
+
+
+def first_evaluation(run, **kwargs):
+    """(value, gradient) of an optimisation's objective at its start point: the callback stops
+    it after evaluating x0."""
+    result = run(callback=lambda x, f, g: True, progress=False, **kwargs).result
+    assert result.nfev == 1
+    return result.fun, result.grad
+
+
+def test_fit_material_objective_gradient_equals_central_differences():
+    # Over log E (per element, with the smoothness term) and nu: the chain rule of the fit
+    # (dL/dlog E = E dL/dE, nu summed over elements) on top of Rollout.backward.
+    steps = 3
+    observed = hanging_cube(1e5, 0.4).rollout(steps).positions
+    sim = hanging_cube(2e5, 0.35)
+    num_tets = sim.mesh.num_elements
+    log_e = np.log(2e5) + np.linspace(-0.2, 0.2, num_tets)
+
+    def objective(log_e, nu):
+        return first_evaluation(lambda **kw: optim.fit_material(sim, observed, per_element=True, smoothness=0.1,
+                                                                initial={"youngs_modulus": np.exp(log_e),
+                                                                         "poissons_ratio": nu}, **kw))
+
+    value, grad = objective(log_e, 0.35)
+    assert grad.shape == (num_tets + 1,)
+    h = 1e-5
+    for k in (0, num_tets // 2):
+        step = np.zeros(num_tets)
+        step[k] = h
+        fd = (objective(log_e + step, 0.35)[0] - objective(log_e - step, 0.35)[0]) / (2 * h)
+        assert grad[k] == pytest.approx(fd, rel=1e-4, abs=1e-6 * np.abs(grad).max())
+    fd = (objective(log_e, 0.35 + h)[0] - objective(log_e, 0.35 - h)[0]) / (2 * h)
+    assert grad[-1] == pytest.approx(fd, rel=1e-4)
+
+
+def test_optimize_trajectory_force_gradient_equals_central_differences():
+    # A total force per step shared among the vertices by mass, here without contact.
+    steps = 3
+    sim = ground_cube()
+    target = sim.positions.mean(axis=0) + [0.01, 0.02, 0.0]
+    forces = np.random.default_rng(5).normal(scale=0.5, size=(steps, 3))
+
+    def objective(u):
+        return first_evaluation(lambda **kw: optim.optimize_trajectory(
+            sim, lambda r: losses.centroid_distance(r, target), steps, controls="forces", initial=u,
+            regularization=0.1, **kw))
+
+    value, grad = objective(forces)
+    h = 1e-5
+    for idx in [(0, 0), (1, 1), (2, 2)]:
+        step = np.zeros_like(forces)
+        step[idx] = h
+        fd = (objective(forces + step)[0] - objective(forces - step)[0]) / (2 * h)
+        assert grad.reshape(steps, 3)[idx] == pytest.approx(fd, rel=1e-4)
