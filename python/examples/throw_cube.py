@@ -7,8 +7,8 @@ and draws the throw before and after.
 A 10 cm cube starts 1 cm above a frictionless ground (fixed barrier stiffness: the adjoint
 holds the stiffness fixed, so the objective is exactly what it differentiates). The target is
 where a throw at (1, 0.5, 0.5) m/s puts the centroid after 20 steps of 10 ms, the cube having
-landed and slid on the ground; diffipc.optim.optimize_trajectory starts from a vertical toss
-at (0, 0.5, 0) m/s and minimises half the squared distance of the final centroid to the target.
+landed and slid on the ground; diffipc.optim.optimize_trajectory starts from a throw at
+(0.2, 0.3, -0.2) m/s and minimises half the squared distance of the final centroid to the target.
 The picture (PNG) shows the loss history, the centroid's height over time and its x-z track.
 """
 
@@ -24,7 +24,7 @@ from diffipc.material import NeoHookean
 from diffipc.mesh import TetrahedralMesh
 
 TRUE_VELOCITY = np.array([1.0, 0.5, 0.5])
-START_VELOCITY = np.array([0.0, 0.5, 0.0])
+START_VELOCITY = np.array([0.2, 0.3, -0.2])
 
 
 def cube_above_ground():
@@ -80,6 +80,7 @@ def main():
         centroid = positions.mean(axis=1)
         middle.plot(time, centroid[:, 1], style, label=label)
         right.plot(centroid[:, 0], centroid[:, 2], style, label=label)
+        right.plot(centroid[-1, 0], centroid[-1, 2], style[:2] + "o")
     middle.axhline(sim.solver.ground_height + 0.05, color="0.6", lw=0.8, label="resting height")
     middle.set_xlabel("time (s)")
     middle.set_ylabel("centroid height (m)")
