@@ -560,7 +560,8 @@ def rollout(simulator):
 
 
 @FEW
-@given(positions, positions, hnp.arrays(np.float64, hnp.array_shapes(min_dims=0, max_dims=4, max_side=9), elements=floats))
+@given(dx=positions, dv=positions,
+       frames=hnp.arrays(np.float64, hnp.array_shapes(min_dims=0, max_dims=4, max_side=9), elements=floats))
 def test_rollout_inputs(rollout, dx, dv, frames):
     sim, r = rollout
     for args in ((dx, dv), (frames, None), (None, frames), (frames, frames)):
@@ -573,6 +574,40 @@ def test_rollout_inputs(rollout, dx, dv, frames):
             assert str(error)
             np.testing.assert_array_equal(sim.positions, before[0])
         sim.set_state(*before)
+
+
+# ---------------------------------------------------------------------- losses and optimisation
+
+@SETTINGS
+@given(positions, positions, indices, st.sampled_from([-1, 0, 5, -9, 1.5, "x", None]))
+def test_losses(x, target, vertices, frame):
+    for loss in (diffipc.losses.final_position_mse, diffipc.losses.centroid_distance,
+                 diffipc.losses.chamfer_distance):
+        survives(loss, x, target)
+        survives(loss, x[None] if x.ndim == 2 else x, target, frame=frame)
+    survives(diffipc.losses.chamfer_distance, x, target, vertices=vertices)
+    survives(diffipc.losses.centroid_distance, x, target, masses=target)
+    survives(diffipc.losses.trajectory_positions, x)
+
+
+@FEW
+@given(x0=positions, bounds=indices, number=numbers, method=st.sampled_from(["L-BFGS-B", "adam", "newton", 3]))
+def test_optimisation_loops(rollout, x0, bounds, number, method):
+    sim, _ = rollout
+    quadratic = lambda x: (float(np.sum(np.asarray(x) ** 2)), 2 * np.asarray(x))  # noqa: E731
+    survives(diffipc.optim.minimize, quadratic, x0, method=method, max_iterations=3)
+    survives(diffipc.optim.minimize, quadratic, np.zeros(2), bounds=bounds, max_iterations=3)
+    survives(diffipc.optim.minimize, quadratic, np.zeros(2), max_iterations=number, learning_rate=number)
+    survives(diffipc.optim.face_adjacent_tetrahedra, bounds)
+    # Malformed observations, parameters and controls are refused before any rollout.
+    survives(diffipc.optim.fit_material, sim, x0, max_iterations=1)
+    survives(diffipc.optim.fit_material, sim, np.zeros((3, 8, 3)), params=("density",), max_iterations=1)
+    survives(diffipc.optim.fit_material, sim, np.zeros((3, 8, 3)), smoothness=number, max_iterations=1)
+    survives(diffipc.optim.optimize_trajectory, sim, lambda r: (0.0, np.zeros_like(r.positions)), 2,
+             controls=method, max_iterations=1)
+    if x0.shape != (3,) or not np.all(np.isfinite(x0)):  # a finite 3-vector is a valid start
+        survives(diffipc.optim.optimize_trajectory, sim, lambda r: (0.0, np.zeros_like(r.positions)), 2,
+                 initial=x0, max_iterations=1)
 
 
 # ------------------------------------------------------------------------------ verification
@@ -670,6 +705,10 @@ COVERED = {
     "collision.IPCCollisionHandler.point_triangle_distance",
     "collision.SimplifiedCollisionHandler", "collision.SimplifiedCollisionHandler.colliding_pairs",
     "collision.SimplifiedCollisionHandler.potential", "collision.SimplifiedCollisionHandler.compute_self_collision_forces",
+    # diffipc.losses, diffipc.optim
+    "losses.final_position_mse", "losses.centroid_distance", "losses.chamfer_distance",
+    "losses.trajectory_positions", "optim.minimize", "optim.fit_material", "optim.optimize_trajectory",
+    "optim.face_adjacent_tetrahedra",
     # diffipc.verify
     "verify.check_gradient", "verify.check_hessian", "verify.finite_difference_gradient",
     "verify.finite_difference_jacobian",
@@ -678,6 +717,10 @@ COVERED = {
 # Public callables that take no arrays or numbers from the user, with the reason.
 EXEMPT = {
     "verify.Check": "a result record, built by the check functions",
+    "optim.History": "a result record, built by optim.minimize",
+    "optim.OptimizeResult": "a result record, built by optim.minimize",
+    "optim.MaterialFit": "a result record, built by optim.fit_material",
+    "optim.TrajectoryResult": "a result record, built by optim.optimize_trajectory",
 }
 # Kinds of names exempt as a whole: enums (their members are fixed objects) and the
 # IPC Toolkit broad-phase names (no arguments).
@@ -701,7 +744,7 @@ def public_callables():
     class that defines them)."""
     found, seen = set(), set()
     modules = []
-    for sub in (diffipc.mesh, diffipc.material, diffipc.collision, diffipc.verify):
+    for sub in (diffipc.mesh, diffipc.material, diffipc.collision, diffipc.verify, diffipc.losses, diffipc.optim):
         prefix = sub.__name__.split(".")[-1] + "."
         modules.append((prefix, sub, list(getattr(sub, "__all__", []))))
     # diffipc's own names last, so that a class re-exported from a submodule keeps the
