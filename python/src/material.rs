@@ -182,7 +182,11 @@ impl Material {
             .collect())
     }
 
-    fn mesh_positions(&self, mesh: &TetrahedralMesh, x: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    fn mesh_positions<'py>(
+        &self,
+        mesh: &TetrahedralMesh,
+        x: &Bound<'py, PyAny>,
+    ) -> PyResult<crate::arrays::Positions<'py>> {
         let parameters = self.potential.parameters();
         if !parameters.is_global() && parameters.len() != mesh.inner.num_elements() {
             return Err(PyValueError::new_err(format!(
@@ -191,7 +195,7 @@ impl Material {
                 parameters.len()
             )));
         }
-        mesh.read_positions("x", x)
+        mesh.read_positions_view("x", x)
     }
 }
 
@@ -375,7 +379,8 @@ impl Material {
     /// NeoHookean element is inverted.
     fn energy(&self, py: Python<'_>, mesh: &TetrahedralMesh, x: &Bound<'_, PyAny>) -> PyResult<f64> {
         let x = self.mesh_positions(mesh, x)?;
-        py.detach(|| self.potential.value(&mesh.inner, &x)).py()
+        let x = x.as_slice();
+        py.detach(|| self.potential.value(&mesh.inner, x)).py()
     }
 
     /// $\nabla\Psi(x)$, flat (3N,) row-major like `x.ravel()`; ValueError naming the element
@@ -387,7 +392,8 @@ impl Material {
         x: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let x = self.mesh_positions(mesh, x)?;
-        let g = py.detach(|| self.potential.gradient(&mesh.inner, &x)).py()?;
+        let x = x.as_slice();
+        let g = py.detach(|| self.potential.gradient(&mesh.inner, x)).py()?;
         Ok(PyArray1::from_vec(py, g))
     }
 
@@ -402,7 +408,8 @@ impl Material {
         project_hessian_to_psd: PSDProjectionMethod,
     ) -> PyResult<Bound<'py, PyAny>> {
         let x = self.mesh_positions(mesh, x)?;
-        let h = py.detach(|| self.potential.hessian(&mesh.inner, &x, project_hessian_to_psd.into())).py()?;
+        let x = x.as_slice();
+        let h = py.detach(|| self.potential.hessian(&mesh.inner, x, project_hessian_to_psd.into())).py()?;
         to_scipy_csc(py, &h)
     }
 
@@ -415,7 +422,8 @@ impl Material {
         x: &Bound<'py, PyAny>,
     ) -> PyResult<ArrayPair<'py>> {
         let x = self.mesh_positions(mesh, x)?;
-        let g = py.detach(|| self.potential.parameter_gradient(&mesh.inner, &x)).py()?;
+        let x = x.as_slice();
+        let g = py.detach(|| self.potential.parameter_gradient(&mesh.inner, x)).py()?;
         Ok((PyArray1::from_vec(py, g.youngs_modulus), PyArray1::from_vec(py, g.poisson_ratio)))
     }
 
@@ -428,7 +436,8 @@ impl Material {
         x: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyTuple>> {
         let x = self.mesh_positions(mesh, x)?;
-        let j = py.detach(|| self.potential.gradient_parameter_jacobian(&mesh.inner, &x)).py()?;
+        let x = x.as_slice();
+        let j = py.detach(|| self.potential.gradient_parameter_jacobian(&mesh.inner, x)).py()?;
         PyTuple::new(py, [to_scipy_csc(py, &j.youngs_modulus)?, to_scipy_csc(py, &j.poisson_ratio)?])
     }
 

@@ -12,7 +12,7 @@ use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods};
 use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
 
-use crate::arrays::{indices, indices_to_numpy, positions, positions_to_numpy};
+use crate::arrays::{Positions, indices, indices_to_numpy, positions, positions_to_numpy, positions_view};
 use crate::convert::{Count, IntoPy};
 use crate::mesh::CollisionMesh;
 
@@ -60,7 +60,12 @@ impl TetrahedralMesh {
 
     /// Reads (N, 3) positions of this mesh's vertices named `name`, flat row-major.
     pub(crate) fn read_positions(&self, name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
-        let (x, _) = positions(name, obj, &[3])?;
+        Ok(self.read_positions_view(name, obj)?.into_vec())
+    }
+
+    /// As `read_positions`, borrowing C-ordered float64 input instead of copying it.
+    pub(crate) fn read_positions_view<'py>(&self, name: &str, obj: &Bound<'py, PyAny>) -> PyResult<Positions<'py>> {
+        let (x, _) = positions_view(name, obj, &[3])?;
         self.inner.check_positions(name, &x).py()?;
         Ok(x)
     }
@@ -315,8 +320,9 @@ impl TetrahedralMesh {
         py: Python<'py>,
         current_vertices: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray3<f64>>> {
-        let x = self.read_positions("current_vertices", current_vertices)?;
-        let f = py.detach(|| self.inner.deformation_gradient(&x)).py()?;
+        let x = self.read_positions_view("current_vertices", current_vertices)?;
+        let x = x.as_slice();
+        let f = py.detach(|| self.inner.deformation_gradient(x)).py()?;
         matrices_to_numpy(py, &f)
     }
 

@@ -12,6 +12,8 @@ import pytest
 import scipy.sparse
 
 import diffipc
+import diffipc.material
+import diffipc.mesh
 
 
 def layouts(x):
@@ -137,7 +139,11 @@ def test_tetrahedral_mesh_layouts():
     cube = diffipc.mesh.TetrahedralMesh.create_cube(2, 1.0)
     x = cube.vertices * 1.1
     F = cube.compute_deformation_gradient(x)
+    material = diffipc.material.StableNeoHookean(1e5, 0.4)
+    expected = [material.energy(cube, x), material.gradient(cube, x), material.hessian(cube, x)]
     for layout, y in layouts(x).items():
         assert np.array_equal(cube.compute_deformation_gradient(y), F), layout
+        got = [material.energy(cube, y), material.gradient(cube, y), material.hessian(cube, y)]
+        assert all(same(g, e) for g, e in zip(got, expected)), layout
     t32 = np.asfortranarray(cube.tetrahedra.astype(np.int32))
     assert diffipc.mesh.TetrahedralMesh(np.asfortranarray(cube.vertices), t32) == cube
