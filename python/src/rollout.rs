@@ -8,7 +8,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 
 use crate::arrays::positions_to_numpy;
-use crate::convert::IntoPy;
+use crate::convert::{Count, IntoPy};
 use crate::simulator::{IPCImplicitEulerSolver, Simulator};
 use crate::tet_mesh::TetrahedralMesh;
 
@@ -185,7 +185,7 @@ impl Rollout {
         material: &Bound<'_, PyAny>,
         solver: &Bound<'_, IPCImplicitEulerSolver>,
         density: f64,
-        fixed_vertices: Vec<i64>,
+        fixed_vertices: Vec<Count>,
         positions: &Bound<'_, PyAny>,
         velocities: &Bound<'_, PyAny>,
         external_forces: &Bound<'_, PyAny>,
@@ -193,7 +193,8 @@ impl Rollout {
         records: Vec<(f64, f64, Option<Bound<'_, PyAny>>)>,
     ) -> PyResult<Self> {
         let mut sim = Simulator::new(py, mesh, material, solver, density)?;
-        sim.fix_vertices(fixed_vertices.clone())?;
+        let fixed: Vec<usize> = fixed_vertices.iter().map(|c| c.0).collect();
+        sim.fix_vertices(fixed_vertices)?;
         let (steps, n) = (records.len(), sim.inner.mesh().num_vertices());
         let x = read_frames("positions", positions, steps + 1, n)?;
         let v = read_frames("velocities", velocities, steps + 1, n)?;
@@ -210,7 +211,7 @@ impl Rollout {
             })
             .collect::<PyResult<Vec<_>>>()?;
         let inner = CoreRollout::from_parts(&sim.inner, x, v, d, f, records).py()?;
-        let parts = (mesh.clone(), material.clone(), solver.clone(), density, fixed_vertices).into_pyobject(py)?;
+        let parts = (mesh.clone(), material.clone(), solver.clone(), density, fixed).into_pyobject(py)?;
         Ok(Self {
             inner,
             diagnostics: diagnostics.clone().unbind(),

@@ -14,17 +14,16 @@ use pyo3::types::{PyDict, PyList, PyTuple};
 
 use crate::arrays::positions_to_numpy;
 use crate::candidates::BroadPhaseMethod;
-use crate::convert::IntoPy;
+use crate::convert::{Count, IntoPy};
 use crate::material::Material;
 use crate::potentials::Derivatives;
 use crate::rollout::{Rollout, read_frames};
 use crate::tet_mesh::TetrahedralMesh;
 
 /// A count argument (>= 1), as a ValueError naming it otherwise.
-fn count(name: &str, value: i64) -> PyResult<usize> {
-    usize::try_from(value)
-        .ok()
-        .filter(|&v| v >= 1)
+fn count(name: &str, Count(value): Count) -> PyResult<usize> {
+    (value >= 1)
+        .then_some(value)
         .ok_or_else(|| PyValueError::new_err(format!("{name}: must be at least 1, got {value}")))
 }
 
@@ -108,9 +107,9 @@ impl IPCImplicitEulerSolver {
     #[new]
     #[pyo3(signature = (
         dt = 0.01, gravity = None, dhat = 1e-3, barrier_stiffness = None, friction_mu = 0.0, epsv = 1e-3,
-        ground_height = None, newton_tolerance = 1e-5, max_newton_iterations = 100, dmin = 0.0,
-        lagged_iterations = 1, derivatives = None, planes = None,
-        broad_phase_method = BroadPhaseMethod::HASH_GRID, max_line_search_steps = 40, polish_steps = 0
+        ground_height = None, newton_tolerance = 1e-5, max_newton_iterations = Count(100), dmin = 0.0,
+        lagged_iterations = Count(1), derivatives = None, planes = None,
+        broad_phase_method = BroadPhaseMethod::HASH_GRID, max_line_search_steps = Count(40), polish_steps = Count(0)
     ))]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -122,14 +121,14 @@ impl IPCImplicitEulerSolver {
         epsv: f64,
         ground_height: Option<f64>,
         newton_tolerance: f64,
-        max_newton_iterations: i64,
+        max_newton_iterations: Count,
         dmin: f64,
-        lagged_iterations: i64,
+        lagged_iterations: Count,
         derivatives: Option<&Bound<'_, PyAny>>,
         planes: Option<Vec<(Vec<f64>, Vec<f64>)>>,
         broad_phase_method: BroadPhaseMethod,
-        max_line_search_steps: i64,
-        polish_steps: i64,
+        max_line_search_steps: Count,
+        polish_steps: Count,
     ) -> PyResult<Self> {
         let options = SolverOptions {
             dt,
@@ -146,8 +145,7 @@ impl IPCImplicitEulerSolver {
             newton_tolerance,
             max_newton_iterations: count("max_newton_iterations", max_newton_iterations)?,
             max_line_search_steps: count("max_line_search_steps", max_line_search_steps)?,
-            polish_steps: usize::try_from(polish_steps)
-                .map_err(|_| PyValueError::new_err(format!("polish_steps: must be >= 0, got {polish_steps}")))?,
+            polish_steps: polish_steps.0,
             derivatives: read_derivatives(derivatives)?,
             broad_phase: broad_phase_method.into(),
         };
@@ -463,13 +461,12 @@ impl Simulator {
     fn rollout(
         &mut self,
         py: Python<'_>,
-        num_steps: i64,
+        num_steps: Count,
         forces: Option<&Bound<'_, PyAny>>,
         progress: Option<bool>,
         frames: Option<String>,
     ) -> PyResult<Rollout> {
-        let num_steps = usize::try_from(num_steps)
-            .map_err(|_| PyValueError::new_err(format!("num_steps: must be >= 0, got {num_steps}")))?;
+        let num_steps = num_steps.0;
         let n = self.inner.mesh().num_vertices();
         let forces = match forces {
             Some(f) if !f.is_none() => read_frames("forces", f, num_steps, n)?,
@@ -576,15 +573,8 @@ impl Simulator {
     }
 
     /// Fixes `indices` (vertex ids) where they are now; their velocity is zero from now on.
-    pub(crate) fn fix_vertices(&mut self, indices: Vec<i64>) -> PyResult<()> {
-        let ids = indices
-            .iter()
-            .enumerate()
-            .map(|(i, &v)| {
-                usize::try_from(v)
-                    .map_err(|_| PyValueError::new_err(format!("indices: entry {i} is {v}; vertex ids must be >= 0")))
-            })
-            .collect::<PyResult<Vec<_>>>()?;
+    pub(crate) fn fix_vertices(&mut self, indices: Vec<Count>) -> PyResult<()> {
+        let ids: Vec<usize> = indices.into_iter().map(|Count(v)| v).collect();
         self.inner.fix_vertices(&ids).py()
     }
 

@@ -512,15 +512,11 @@ def test_collision_handler_methods(tets, x, velocities, pt):
 
 SOLVER_SETTINGS = ["dt", "gravity", "dhat", "barrier_stiffness", "friction_mu", "epsv", "ground_height",
                    "newton_tolerance", "max_newton_iterations", "dmin", "lagged_iterations", "derivatives",
-                   "planes", "broad_phase_method", "max_line_search_steps"]
+                   "planes", "broad_phase_method", "max_line_search_steps", "polish_steps"]
 
 
 @SETTINGS
-# Integers beyond 64 bits are left out of the simulator's settings and rollout: its binding
-# (python/src/simulator.rs, being reworked on another branch) reads them as i64, so they raise
-# pyo3's OverflowError there.
-@given(st.sampled_from(SOLVER_SETTINGS), st.one_of(numbers.filter(lambda x: not (isinstance(x, int) and abs(x) >= 2**63)),
-                                                   st.integers(-3, 6), positions, st.text(max_size=3)))
+@given(st.sampled_from(SOLVER_SETTINGS), st.one_of(numbers, counts, st.integers(-3, 6), positions, st.text(max_size=3)))
 def test_solver_settings(name, value):
     survives(diffipc.IPCImplicitEulerSolver, **{name: value})
 
@@ -546,8 +542,7 @@ def test_simulator_inputs(simulator, x, v, fixed, density, bad_steps):
     survives(setattr, simulator, "velocities", v)
     survives(setattr, simulator, "external_forces", x)
     survives(simulator.fix_vertices, fixed)
-    if not (isinstance(density, int) and abs(density) >= 2**63):  # see test_solver_settings
-        survives(simulator.fix_vertices, [density])
+    survives(simulator.fix_vertices, [density])
     survives(simulator.rollout, bad_steps)
     np.testing.assert_array_equal(simulator.positions, before[0])
     simulator.set_state(*before)
