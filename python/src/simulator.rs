@@ -110,7 +110,10 @@ impl IPCImplicitEulerSolver {
         ground_height = None, newton_tolerance = 1e-5, max_newton_iterations = Count(100), dmin = 0.0,
         lagged_iterations = Count(1), derivatives = None, planes = None,
         broad_phase_method = BroadPhaseMethod::HASH_GRID, max_line_search_steps = Count(40), polish_steps = Count(0)
-    ))]
+    ), text_signature = "(dt=0.01, gravity=-9.8, dhat=0.001, barrier_stiffness=None, friction_mu=0.0, \
+        epsv=0.001, ground_height=None, newton_tolerance=1e-05, max_newton_iterations=100, dmin=0.0, \
+        lagged_iterations=1, derivatives='handwritten', planes=None, broad_phase_method=..., \
+        max_line_search_steps=40, polish_steps=0)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
         dt: f64,
