@@ -4,8 +4,8 @@ SHELL := /bin/bash
 PYTHON ?= python3
 VENV := $(CURDIR)/.venv
 PY := $(VENV)/bin/python
-STAMP := $(VENV)/.installed-v2
-PY_DEPS := maturin numpy scipy pytest hypothesis meshio tqdm ipctk==1.6.1
+STAMP := $(VENV)/.installed-v3
+PY_DEPS := maturin numpy scipy pytest hypothesis meshio tqdm ipctk==1.6.1 ray matplotlib
 # Proptest cases per property; raise it for a deeper run: make test PROPTEST_CASES=2000
 PROPTEST_CASES ?= 64
 export PROPTEST_CASES
@@ -46,6 +46,7 @@ bench: develop-release
 	$(PY) python/benchmarks/run.py
 	$(PY) python/benchmarks/sim.py
 	$(PY) python/benchmarks/backward.py
+	$(PY) python/benchmarks/batch.py
 
 # The release wheel, installed into a fresh virtual environment of its own, passes the
 # tutorial test there (run from outside the source tree, so the wheel is what is imported).

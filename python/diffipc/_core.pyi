@@ -791,6 +791,11 @@ class VertexVertexCollision:
         """Weight (area weight, or the number of merged duplicates)."""
     def __init__(self, vertex0_id: int, vertex1_id: int, vertex_ids: ArrayLike, weight: float) -> None: ...
 
+def backward_many(rollouts: Sequence[Rollout], dloss_dpositions: Sequence[ArrayLike | None] | None = None, dloss_dvelocities: Sequence[ArrayLike | None] | None = None) -> list[dict[str, Any]]:
+    """The backward passes of many rollouts in parallel (rayon, GIL released): entry i is
+    ``rollouts[i].backward(dloss_dpositions[i], dloss_dvelocities[i])``, bit for bit. The lists
+    are None or have one entry (None or an array) per rollout. Errors name the rollout."""
+
 def barrier(d: ArrayLike, dhat: float) -> float:
     """The clamped log barrier b(d, dhat) = -(d - dhat)^2 ln(d / dhat) on 0 < d < dhat, 0 beyond."""
 
@@ -967,6 +972,16 @@ def project_to_pd(A: ArrayLike, eps: float = 1e-8) -> NDArray[np.float64]:
 def project_to_psd(A: ArrayLike, method: PSDProjectionMethod = ...) -> NDArray[np.float64]:
     """The symmetric matrix `A` projected onto the positive semi-definite cone (only its lower
     triangle is read): eigenvalues clamped to 0 (CLAMP) or replaced by |lambda| (ABS)."""
+
+
+def rollout_many(sims: Sequence[Simulator], num_steps: int, forces: Sequence[ArrayLike | None] | None = None, progress: bool | None = None) -> list[Rollout]:
+    """Advances every simulation (each object at most once) ``num_steps`` steps in parallel
+    (rayon, GIL released), each as ``sims[i].rollout(num_steps, forces[i])``, bit for bit; returns
+    their Rollouts in order. ``forces``: None or one entry (None or (num_steps, N, 3)) per
+    simulation; ``progress``: one tqdm bar over all steps. Errors name the simulation; when
+    steps fail the others run on, and the exception (RuntimeError for a step that did not
+    converge) names every failed one and carries ``rollouts``: every simulation's Rollout of
+    the steps it took."""
 
 def write_surface(
     path: str | os.PathLike[str],

@@ -4,6 +4,7 @@
 mod additive_ccd;
 mod arrays;
 mod barrier;
+mod batch;
 mod candidates;
 mod ccd;
 mod collision_handlers;
@@ -30,6 +31,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     additive_ccd::register(m)?;
     barrier::register(m)?;
+    batch::register(m)?;
     candidates::register(m)?;
     ccd::register(m)?;
     collision_handlers::register(m)?;

@@ -1,7 +1,7 @@
 //! `diffipc.Rollout`: a recorded rollout of a `diffipc.Simulator`, its states as numpy arrays
 //! and its backward pass (the adjoint gradients of a loss over the trajectory).
 
-use diffipc::sim::{Rollout as CoreRollout, StepDiagnostics, StepRecordData};
+use diffipc::sim::{Gradients, Rollout as CoreRollout, StepDiagnostics, StepRecordData};
 use numpy::{PyArray1, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyKeyError, PyValueError};
 use pyo3::prelude::*;
@@ -85,6 +85,39 @@ impl Rollout {
     fn n(&self) -> usize {
         self.inner.positions[0].len() / 3
     }
+
+    /// A loss's partial derivatives over the states (None: zero), read as (num_steps + 1, N, 3)
+    /// frames, errors naming `name`.
+    pub(crate) fn read_adjoint(&self, name: &str, obj: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<Vec<f64>>> {
+        match obj {
+            Some(obj) if !obj.is_none() => read_frames(name, obj, self.inner.positions.len(), self.n()),
+            _ => Ok(Vec::new()),
+        }
+    }
+
+    /// The dict `backward` returns.
+    pub(crate) fn gradients_dict<'py>(&self, py: Python<'py>, g: Gradients) -> PyResult<Bound<'py, PyDict>> {
+        let n = self.n();
+        let out = PyDict::new(py);
+        out.set_item("initial_positions", positions_to_numpy(py, &g.initial_positions, 3)?)?;
+        out.set_item("initial_velocities", positions_to_numpy(py, &g.initial_velocities, 3)?)?;
+        let forces = if g.external_forces.is_empty() {
+            numpy::PyArray3::<f64>::zeros(py, [0, n, 3], false).into_any()
+        } else {
+            stack(py, &g.external_forces, n)?
+        };
+        out.set_item("external_forces", forces)?;
+        if self.global_material {
+            out.set_item("youngs_modulus", g.youngs_modulus[0])?;
+            out.set_item("poissons_ratio", g.poisson_ratio[0])?;
+        } else {
+            out.set_item("youngs_modulus", PyArray1::from_vec(py, g.youngs_modulus))?;
+            out.set_item("poissons_ratio", PyArray1::from_vec(py, g.poisson_ratio))?;
+        }
+        out.set_item("density", g.density)?;
+        out.set_item("friction_mu", g.friction_mu)?;
+        Ok(out)
+    }
 }
 
 #[pymethods]
@@ -144,34 +177,11 @@ impl Rollout {
         dloss_dpositions: Option<&Bound<'py, PyAny>>,
         dloss_dvelocities: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let (frames, n) = (self.inner.positions.len(), self.n());
-        let read = |name: &str, obj: Option<&Bound<'py, PyAny>>| match obj {
-            Some(obj) if !obj.is_none() => read_frames(name, obj, frames, n),
-            _ => Ok(Vec::new()),
-        };
-        let dx = read("dloss_dpositions", dloss_dpositions)?;
-        let dv = read("dloss_dvelocities", dloss_dvelocities)?;
+        let dx = self.read_adjoint("dloss_dpositions", dloss_dpositions)?;
+        let dv = self.read_adjoint("dloss_dvelocities", dloss_dvelocities)?;
         let inner = &self.inner;
         let g = py.detach(|| inner.backward(&dx, &dv)).py()?;
-        let out = PyDict::new(py);
-        out.set_item("initial_positions", positions_to_numpy(py, &g.initial_positions, 3)?)?;
-        out.set_item("initial_velocities", positions_to_numpy(py, &g.initial_velocities, 3)?)?;
-        let forces = if g.external_forces.is_empty() {
-            numpy::PyArray3::<f64>::zeros(py, [0, n, 3], false).into_any()
-        } else {
-            stack(py, &g.external_forces, n)?
-        };
-        out.set_item("external_forces", forces)?;
-        if self.global_material {
-            out.set_item("youngs_modulus", g.youngs_modulus[0])?;
-            out.set_item("poissons_ratio", g.poisson_ratio[0])?;
-        } else {
-            out.set_item("youngs_modulus", PyArray1::from_vec(py, g.youngs_modulus))?;
-            out.set_item("poissons_ratio", PyArray1::from_vec(py, g.poisson_ratio))?;
-        }
-        out.set_item("density", g.density)?;
-        out.set_item("friction_mu", g.friction_mu)?;
-        Ok(out)
+        self.gradients_dict(py, g)
     }
 
     /// A rollout from pickled parts: the simulation's constructor arguments and fixed

@@ -377,6 +377,49 @@ impl Simulator {
         py.detach(|| inner.set_state(&x, &v)).py()
     }
 
+    /// The number of steps of a `num_steps` argument (>= 0), a ValueError otherwise.
+    pub(crate) fn read_num_steps(num_steps: i64) -> PyResult<usize> {
+        usize::try_from(num_steps)
+            .map_err(|_| PyValueError::new_err(format!("num_steps: must be >= 0, got {num_steps}")))
+    }
+
+    /// The external forces of `num_steps` steps: `forces` read as (num_steps, N, 3) (errors
+    /// name `name`), or the held forces every step when it is None.
+    pub(crate) fn read_step_forces(
+        &self,
+        name: &str,
+        forces: Option<&Bound<'_, PyAny>>,
+        num_steps: usize,
+    ) -> PyResult<Vec<Vec<f64>>> {
+        match forces {
+            Some(f) if !f.is_none() => read_frames(name, f, num_steps, self.inner.mesh().num_vertices()),
+            _ => Ok(vec![self.inner.external_forces().to_vec(); num_steps]),
+        }
+    }
+
+    /// A `diffipc.Rollout` of this simulation from its core record and diagnostics dicts.
+    pub(crate) fn wrap_rollout(
+        &self,
+        py: Python<'_>,
+        rollout: diffipc::sim::Rollout,
+        diagnostics: Bound<'_, PyList>,
+    ) -> PyResult<Rollout> {
+        let parts = (
+            self.mesh.clone_ref(py),
+            self.material.clone_ref(py),
+            self.solver.clone_ref(py),
+            self.inner.density(),
+            self.inner.fixed_vertices(),
+        )
+            .into_pyobject(py)?;
+        Ok(Rollout {
+            inner: rollout,
+            diagnostics: diagnostics.unbind(),
+            global_material: self.inner.elasticity().parameters().is_global(),
+            parts: parts.unbind(),
+        })
+    }
+
     /// The state after the steps taken, as numpy arrays.
     fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let dict = PyDict::new(py);
@@ -468,13 +511,8 @@ impl Simulator {
         progress: Option<bool>,
         frames: Option<String>,
     ) -> PyResult<Rollout> {
-        let num_steps = usize::try_from(num_steps)
-            .map_err(|_| PyValueError::new_err(format!("num_steps: must be >= 0, got {num_steps}")))?;
-        let n = self.inner.mesh().num_vertices();
-        let forces = match forces {
-            Some(f) if !f.is_none() => read_frames("forces", f, num_steps, n)?,
-            _ => vec![self.inner.external_forces().to_vec(); num_steps],
-        };
+        let num_steps = Self::read_num_steps(num_steps)?;
+        let forces = self.read_step_forces("forces", forces, num_steps)?;
         let helpers = py.import("diffipc._frames")?;
         let bar = helpers.call_method1("progress_bar", (num_steps, progress))?;
         let writer = match &frames {
@@ -507,20 +545,7 @@ impl Simulator {
             bar.call_method0("close")?;
         }
         result?;
-        let parts = (
-            self.mesh.clone_ref(py),
-            self.material.clone_ref(py),
-            self.solver.clone_ref(py),
-            self.inner.density(),
-            self.inner.fixed_vertices(),
-        )
-            .into_pyobject(py)?;
-        Ok(Rollout {
-            inner: rollout,
-            diagnostics: diagnostics.unbind(),
-            global_material: self.inner.elasticity().parameters().is_global(),
-            parts: parts.unbind(),
-        })
+        self.wrap_rollout(py, rollout, diagnostics)
     }
 
     /// The positions (N, 3); setting them checks them (shape, finite, no inverted element, no
