@@ -6,15 +6,17 @@ pass; :func:`evaluate` does the same for simulations you already built (they tra
 workers by pickle). Results come back in the order of the input, as :class:`Result`.
 
 Each Ray task runs ``batch_size`` points with :func:`diffipc.rollout_many` and
-:func:`diffipc.backward_many` (in-process batching on ``threads_per_task`` rayon threads), so
-the per-task overhead of Ray is paid once per batch. ``executor="local"`` runs the same
+:func:`diffipc.backward_many` (in-process batching on the worker's rayon threads, see
+:func:`init_local`), so the per-task overhead of Ray is paid once per batch. ``executor="local"`` runs the same
 batches in this process, without Ray: the reference the distributed results equal, bit for bit.
 
 A loss is a callable ``loss(rollout)`` returning a float (no gradient is computed), or
 ``(value, dloss_dpositions)``, or ``(value, dloss_dpositions, dloss_dvelocities)``: the partial
 derivatives of the loss with respect to every state's positions and velocities, arrays shaped
 like ``rollout.positions`` (None for zero). ``make_sim`` and ``loss`` must pickle (Ray uses
-cloudpickle, so lambdas and closures do).
+cloudpickle, so lambdas and closures do). Functions of a script run as ``__main__`` travel by
+value; those of a module the workers cannot import (a test file, a notebook's helper module)
+need ``ray.cloudpickle.register_pickle_by_value(module)`` first.
 
 Ray is imported only when needed: ``import diffipc`` does not start or require it. With Ray
 not yet initialised, :func:`sweep` and :func:`evaluate` call :func:`init_local`.
@@ -54,17 +56,40 @@ class Result:
     seconds: float = 0.0
 
 
-def init_local(num_cpus: int | None = None, **kwargs):
+def init_local(num_cpus: int | None = None, threads_per_worker: int = 1, **kwargs):
     """Starts a Ray cluster on this machine only: every address on the loopback, no dashboard,
-    usage statistics off; ``num_cpus`` None for all cores; ``kwargs`` go to ``ray.init``.
-    Returns what ``ray.init`` returns. Shut it down with ``ray.shutdown()``."""
-    os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
-    import ray
+    usage statistics off; ``num_cpus`` None for all cores; each worker process runs its
+    simulations on ``threads_per_worker`` rayon threads (RAYON_NUM_THREADS of the workers; this
+    process keeps its own setting), so ``num_cpus`` one-CPU tasks use the cores once; ``kwargs``
+    go to ``ray.init``. Returns what ``ray.init`` returns. Shut it down with ``ray.shutdown()``.
 
+    With a cluster started otherwise, set RAYON_NUM_THREADS in the workers' environment
+    yourself: else every worker starts one rayon thread per core."""
+    if threads_per_worker < 1:
+        raise ValueError(f"threads_per_worker: must be at least 1, got {threads_per_worker}")
+    os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
+    # Ray takes its node address from the network unless "clusters" are off (its setting for
+    # desktops), in which case every server of the node binds 127.0.0.1. Read once at import by
+    # this process and by every process Ray starts (they inherit the environment).
+    os.environ["RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"] = "0"
+    import ray
+    from ray._private import ray_constants
+
+    ray_constants.ENABLE_RAY_CLUSTER = False  # ray may have been imported before the line above
     kwargs.setdefault("include_dashboard", False)
     kwargs.setdefault("_node_ip_address", "127.0.0.1")
     kwargs.setdefault("log_to_driver", False)
-    return ray.init(num_cpus=num_cpus, **kwargs)
+    # The workers inherit the environment of the processes ray.init starts; this process's
+    # rayon pool reads RAYON_NUM_THREADS when it is first used, so it is put back after.
+    previous = os.environ.get("RAYON_NUM_THREADS")
+    os.environ["RAYON_NUM_THREADS"] = str(threads_per_worker)
+    try:
+        return ray.init(num_cpus=num_cpus, **kwargs)
+    finally:
+        if previous is None:
+            del os.environ["RAYON_NUM_THREADS"]
+        else:
+            os.environ["RAYON_NUM_THREADS"] = previous
 
 
 def _read_loss(output, rollout):
@@ -153,11 +178,11 @@ def _batches(jobs, batch_size):
     return [jobs[i:i + batch_size] for i in range(0, len(jobs), batch_size)]
 
 
-def _dispatch(jobs, num_steps, loss, *, batch_size, threads_per_task, keep_rollouts, errors, executor):
+def _dispatch(jobs, num_steps, loss, *, batch_size, cpus_per_task, keep_rollouts, errors, executor):
     if batch_size < 1:
         raise ValueError(f"batch_size: must be at least 1, got {batch_size}")
-    if threads_per_task < 1:
-        raise ValueError(f"threads_per_task: must be at least 1, got {threads_per_task}")
+    if cpus_per_task <= 0:
+        raise ValueError(f"cpus_per_task: must be positive, got {cpus_per_task}")
     if errors not in ("raise", "keep"):
         raise ValueError(f'errors: expected "raise" or "keep", got {errors!r}')
     batches = _batches(jobs, batch_size)
@@ -168,12 +193,7 @@ def _dispatch(jobs, num_steps, loss, *, batch_size, threads_per_task, keep_rollo
 
         if not ray.is_initialized():
             init_local()
-        task = ray.remote(_run_batch).options(
-            num_cpus=threads_per_task,
-            # Each worker process has its own rayon pool; one thread per reserved CPU keeps
-            # tasks from oversubscribing the cores Ray hands out.
-            runtime_env={"env_vars": {"RAYON_NUM_THREADS": str(threads_per_task)}},
-        )
+        task = ray.remote(_run_batch).options(num_cpus=cpus_per_task)
         out = ray.get([task.remote(b, num_steps, loss, keep_rollouts, errors) for b in batches])
     else:
         raise ValueError(f'executor: expected "ray" or "local", got {executor!r}')
@@ -181,25 +201,25 @@ def _dispatch(jobs, num_steps, loss, *, batch_size, threads_per_task, keep_rollo
 
 
 def sweep(make_sim: Callable[[Any], Simulator], params: Iterable[Any], num_steps: int,
-          loss: Callable[[Rollout], Any] | None = None, *, batch_size: int = 1, threads_per_task: int = 1,
+          loss: Callable[[Rollout], Any] | None = None, *, batch_size: int = 1, cpus_per_task: float = 1,
           keep_rollouts: bool = True, errors: str = "raise", executor: str = "ray") -> list[Result]:
     """A parameter sweep: for every ``param`` of ``params``, ``sim = make_sim(param)`` (in the
     worker), ``rollout = sim.rollout(num_steps)``, then ``loss(rollout)`` and, when the loss
     gives derivatives, ``rollout.backward(...)``. Returns one :class:`Result` per param, in
     order.
 
-    ``batch_size`` points run per Ray task (in parallel inside it on ``threads_per_task``
-    rayon threads, and Ray reserves that many CPUs per task); ``keep_rollouts=False`` sends
+    ``batch_size`` points run per Ray task (with :func:`diffipc.rollout_many`, in parallel on
+    the worker's rayon threads); Ray reserves ``cpus_per_task`` CPUs for each task; ``keep_rollouts=False`` sends
     back only losses and gradients (less to pickle); ``errors="raise"`` re-raises the first
     point's exception, ``"keep"`` records it in :attr:`Result.error` and goes on;
     ``executor="local"`` runs the batches in this process instead of on Ray."""
     jobs = [(p, make_sim, None, None) for p in params]
-    return _dispatch(jobs, num_steps, loss, batch_size=batch_size, threads_per_task=threads_per_task,
+    return _dispatch(jobs, num_steps, loss, batch_size=batch_size, cpus_per_task=cpus_per_task,
                      keep_rollouts=keep_rollouts, errors=errors, executor=executor)
 
 
 def evaluate(sims: Sequence[Simulator], num_steps: int, loss: Callable[[Rollout], Any] | None = None,
-             forces: Sequence[np.ndarray | None] | None = None, *, batch_size: int = 1, threads_per_task: int = 1,
+             forces: Sequence[np.ndarray | None] | None = None, *, batch_size: int = 1, cpus_per_task: float = 1,
              keep_rollouts: bool = True, errors: str = "raise", executor: str = "ray") -> list[Result]:
     """A batched gradient evaluation: the simulations ``sims`` (pickled to the workers; the
     objects here are not advanced) each rolled out ``num_steps`` steps under ``forces[i]``
@@ -216,5 +236,5 @@ def evaluate(sims: Sequence[Simulator], num_steps: int, loss: Callable[[Rollout]
         # Ray works on pickled copies; so does the local executor, leaving `sims` as they are.
         sims = [copy.deepcopy(s) for s in sims]
     jobs = [(i, None, s, f) for i, (s, f) in enumerate(zip(sims, forces))]
-    return _dispatch(jobs, num_steps, loss, batch_size=batch_size, threads_per_task=threads_per_task,
+    return _dispatch(jobs, num_steps, loss, batch_size=batch_size, cpus_per_task=cpus_per_task,
                      keep_rollouts=keep_rollouts, errors=errors, executor=executor)
