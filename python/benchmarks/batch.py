@@ -3,7 +3,8 @@ resolution 3 sliding on the ground with friction, 20 steps), in a Python loop of
 Simulator.rollout and Rollout.backward versus one diffipc.rollout_many and one
 diffipc.backward_many, in one process; then (unless --no-ray) the same work as a
 diffipc.distributed.sweep on a local Ray cluster, with Ray's start-up time and the round trip
-of an empty task. Each figure is the median of --repeats runs (wall clock, time.perf_counter);
+of an empty task. Each figure is the median of --repeats runs (wall clock, time.perf_counter; loop and
+batched alternated);
 the speed-up is loop / batched. Results are checked equal to the loop's, bit for bit.
 
     python python/benchmarks/batch.py [--sims 8] [--steps 20] [--repeats 3] [--no-ray]
@@ -54,7 +55,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--sims", type=int, default=8)
     parser.add_argument("--steps", type=int, default=20)
-    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--no-ray", action="store_true")
     args = parser.parse_args()
     params = [(0.05 + 0.4 * k / max(args.sims - 1, 1), 1e5 * (1 + k)) for k in range(args.sims)]
@@ -73,12 +74,22 @@ def main():
     threads = os.environ.get("RAYON_NUM_THREADS", f"{os.cpu_count()} (all cores)")
     print(f"{args.sims} rollouts of {args.steps} steps + backward, cube of {make_sim(params[0]).mesh.num_vertices} "
           f"vertices; rayon threads {threads}; median of {args.repeats}")
-    t_loop, expected = median_time(loop, args.repeats)
-    t_batch, got = median_time(batched, args.repeats)
+    # Alternated, so both see the same load of a shared machine; CPU time is of all threads.
+    walls, cpus, expected, got = {"loop": [], "batch": []}, {"loop": [], "batch": []}, None, None
+    for _ in range(args.repeats):
+        for name, fn in (("loop", loop), ("batch", batched)):
+            wall, cpu = time.perf_counter(), time.process_time()
+            out = fn()
+            walls[name].append(time.perf_counter() - wall)
+            cpus[name].append(time.process_time() - cpu)
+            expected, got = (out, got) if name == "loop" else (expected, out)
+    t_loop, t_batch = statistics.median(walls["loop"]), statistics.median(walls["batch"])
+    c_loop, c_batch = statistics.median(cpus["loop"]), statistics.median(cpus["batch"])
     for (r, g), (er, eg) in zip(got, expected):
         assert np.array_equal(r.positions, er.positions) and g["friction_mu"] == eg["friction_mu"]
-    print(f"{'python loop':<28} {t_loop:8.3f} s")
-    print(f"{'rollout_many+backward_many':<28} {t_batch:8.3f} s   speed-up {t_loop / t_batch:5.2f}x")
+    print(f"{'python loop':<28} {t_loop:8.3f} s   (CPU {c_loop:.3f} s)")
+    print(f"{'rollout_many+backward_many':<28} {t_batch:8.3f} s   speed-up {t_loop / t_batch:5.2f}x (CPU {c_batch:.3f} s)")
+    print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
     if args.no_ray:
         return
 

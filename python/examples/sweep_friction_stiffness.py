@@ -1,6 +1,7 @@
 """A sweep over friction coefficient and Young's modulus of the sliding-cube scene, on Ray: a
 10 cm cube resting on the ground is pushed along x with an initial velocity of 1 m/s; the loss
-is the distance of its final centroid to a target 5 cm ahead. Every grid point is a rollout
+is the distance of its final centroid to a target: where a rigid block with friction 0.25
+would stop after the same time, v T - mu g T^2 / 2 ahead. Every grid point is a rollout
 plus its gradient (Rollout.backward, with respect to mu and E), run as Ray tasks on a local
 cluster; the picture is a heat map of the loss with the negative gradient as arrows.
 
@@ -25,7 +26,8 @@ from diffipc.mesh import TetrahedralMesh
 SIZE = 0.1
 GROUND = -SIZE / 2 - 4e-4
 PUSH = (1.0, 0.0, 0.0)
-TARGET = np.array([0.05, 0.0, 0.0])
+GRAVITY = 9.8
+TARGET_MU = 0.25
 
 
 def make_sim(param, resolution=3):
@@ -39,10 +41,16 @@ def make_sim(param, resolution=3):
     return sim
 
 
+def target(num_steps, dt=0.01):
+    """Where a rigid block sliding at PUSH with friction TARGET_MU is after num_steps steps."""
+    t = num_steps * dt
+    return np.array([PUSH[0] * t - 0.5 * TARGET_MU * GRAVITY * t * t, 0.0, 0.0])
+
+
 def centroid_loss(rollout):
     """L = |c_T - target|, c_T the final centroid; dL/dx_T = (c_T - target) / (L N) per vertex."""
     positions = rollout.positions
-    offset = positions[-1].mean(axis=0) - TARGET
+    offset = positions[-1].mean(axis=0) - target(rollout.num_steps)
     value = float(np.linalg.norm(offset))
     dx = np.zeros_like(positions)
     dx[-1] = offset / (value * positions.shape[1])

@@ -4,8 +4,6 @@
 //! those of running them one by one (what runs in parallel is whole simulations; each one's
 //! arithmetic is unchanged).
 
-use std::sync::Mutex;
-
 use diffipc::sim::{Gradients, Rollout as CoreRollout, Simulator as CoreSimulator, StepDiagnostics};
 use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -14,6 +12,16 @@ use rayon::prelude::*;
 
 use crate::rollout::Rollout;
 use crate::simulator::{Simulator, diagnostics_dict};
+
+/// Runs `f` on a thread of rayon's global pool: one hand-over to the pool, after which the
+/// parallel loops inside `f` (a simulation step has dozens) start from a pool thread and run
+/// inline or are stolen, instead of each one waking the pool from the calling thread and
+/// waiting for it. Inside the pool already (`rollout_many`), `f` just runs. Measured on a
+/// cube of 64 vertices, RAYON_NUM_THREADS=1: 160 steps from Python took 2.3-2.5 s of CPU
+/// called from the main thread against 1.9 s from a pool thread.
+pub(crate) fn on_pool<T: Send>(f: impl FnOnce() -> T + Send) -> T {
+    rayon::join(f, || ()).0
+}
 
 /// The items of a sequence argument (a list, a tuple, a numpy array along its first axis);
 /// a string or a non-sequence is a TypeError naming `name`.
@@ -131,8 +139,6 @@ pub fn rollout_many(
     let helpers = py.import("diffipc._frames")?;
     let bar = helpers.call_method1("progress_bar", (num_steps * refs.len(), progress))?;
     let bar = (!bar.is_none()).then(|| bar.unbind());
-    // The first error a progress update raised (the bar is advisory: it never stops a run).
-    let bar_error: Mutex<Option<PyErr>> = Mutex::new(None);
 
     let mut jobs: Vec<Job<'_>> = refs
         .iter_mut()
@@ -153,20 +159,15 @@ pub fn rollout_many(
                     }
                 }
                 if let Some(bar) = &bar {
-                    Python::attach(|py| {
-                        if let Err(e) = bar.bind(py).call_method1("update", (1,)) {
-                            bar_error.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
-                        }
-                    });
+                    // A display error is dropped: raising it would discard the rollouts of
+                    // simulations already advanced.
+                    Python::attach(|py| drop(bar.bind(py).call_method1("update", (1,))));
                 }
             }
         })
     });
     if let Some(bar) = &bar {
-        bar.bind(py).call_method0("close")?;
-    }
-    if let Some(e) = bar_error.into_inner().unwrap_or_else(|p| p.into_inner()) {
-        return Err(e);
+        drop(bar.bind(py).call_method0("close"));
     }
 
     let mut failures = Vec::new();

@@ -8,6 +8,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 
 use crate::arrays::positions_to_numpy;
+use crate::batch::on_pool;
 use crate::convert::IntoPy;
 use crate::simulator::{IPCImplicitEulerSolver, Simulator};
 use crate::tet_mesh::TetrahedralMesh;
@@ -180,7 +181,7 @@ impl Rollout {
         let dx = self.read_adjoint("dloss_dpositions", dloss_dpositions)?;
         let dv = self.read_adjoint("dloss_dvelocities", dloss_dvelocities)?;
         let inner = &self.inner;
-        let g = py.detach(|| inner.backward(&dx, &dv)).py()?;
+        let g = py.detach(|| on_pool(|| inner.backward(&dx, &dv))).py()?;
         self.gradients_dict(py, g)
     }
 

@@ -13,6 +13,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 
 use crate::arrays::positions_to_numpy;
+use crate::batch::on_pool;
 use crate::candidates::BroadPhaseMethod;
 use crate::convert::IntoPy;
 use crate::material::Material;
@@ -488,7 +489,7 @@ impl Simulator {
     /// clock). RuntimeError, with the state unchanged, if the step does not converge.
     fn step<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let inner = &mut self.inner;
-        let d = py.detach(|| inner.step()).py()?;
+        let d = py.detach(|| on_pool(|| inner.step())).py()?;
         diagnostics_dict(py, &d)
     }
 
@@ -530,7 +531,7 @@ impl Simulator {
             }
             for (t, f) in forces.iter().enumerate() {
                 let (inner, record) = (&mut self.inner, &mut rollout);
-                let d = py.detach(|| inner.extend_rollout(record, f)).py()?;
+                let d = py.detach(|| on_pool(|| inner.extend_rollout(record, f))).py()?;
                 diagnostics.append(diagnostics_dict(py, &d)?)?;
                 if let Some(w) = &writer {
                     w.call1((t + 1, positions_to_numpy(py, self.inner.positions(), 3)?))?;
