@@ -73,9 +73,13 @@ def init_local(num_cpus: int | None = None, threads_per_worker: int = 1, **kwarg
     # this process and by every process Ray starts (they inherit the environment).
     os.environ["RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"] = "0"
     import ray
-    from ray._private import ray_constants
 
-    ray_constants.ENABLE_RAY_CLUSTER = False  # ray may have been imported before the line above
+    try:  # ray may have been imported before the line above (a private constant of Ray 2.x)
+        from ray._private import ray_constants
+
+        ray_constants.ENABLE_RAY_CLUSTER = False
+    except (ImportError, AttributeError):
+        pass
     kwargs.setdefault("include_dashboard", False)
     kwargs.setdefault("_node_ip_address", "127.0.0.1")
     kwargs.setdefault("log_to_driver", False)
