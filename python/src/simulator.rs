@@ -13,6 +13,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 
 use crate::arrays::positions_to_numpy;
+use crate::batch::on_pool;
 use crate::candidates::BroadPhaseMethod;
 use crate::convert::{Count, IntoPy};
 use crate::material::Material;
@@ -378,6 +379,43 @@ impl Simulator {
         py.detach(|| inner.set_state(&x, &v)).py()
     }
 
+    /// The external forces of `num_steps` steps: `forces` read as (num_steps, N, 3) (errors
+    /// name `name`), or the held forces every step when it is None.
+    pub(crate) fn read_step_forces(
+        &self,
+        name: &str,
+        forces: Option<&Bound<'_, PyAny>>,
+        num_steps: usize,
+    ) -> PyResult<Vec<Vec<f64>>> {
+        match forces {
+            Some(f) if !f.is_none() => read_frames(name, f, num_steps, self.inner.mesh().num_vertices()),
+            _ => Ok(vec![self.inner.external_forces().to_vec(); num_steps]),
+        }
+    }
+
+    /// A `diffipc.Rollout` of this simulation from its core record and diagnostics dicts.
+    pub(crate) fn wrap_rollout(
+        &self,
+        py: Python<'_>,
+        rollout: diffipc::sim::Rollout,
+        diagnostics: Bound<'_, PyList>,
+    ) -> PyResult<Rollout> {
+        let parts = (
+            self.mesh.clone_ref(py),
+            self.material.clone_ref(py),
+            self.solver.clone_ref(py),
+            self.inner.density(),
+            self.inner.fixed_vertices(),
+        )
+            .into_pyobject(py)?;
+        Ok(Rollout {
+            inner: rollout,
+            diagnostics: diagnostics.unbind(),
+            global_material: self.inner.elasticity().parameters().is_global(),
+            parts: parts.unbind(),
+        })
+    }
+
     /// The state after the steps taken, as numpy arrays.
     fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let dict = PyDict::new(py);
@@ -446,7 +484,7 @@ impl Simulator {
     /// clock). RuntimeError, with the state unchanged, if the step does not converge.
     fn step<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let inner = &mut self.inner;
-        let d = py.detach(|| inner.step()).py()?;
+        let d = py.detach(|| on_pool(|| inner.step())).py()?;
         diagnostics_dict(py, &d)
     }
 
@@ -470,11 +508,7 @@ impl Simulator {
         frames: Option<String>,
     ) -> PyResult<Rollout> {
         let num_steps = num_steps.0;
-        let n = self.inner.mesh().num_vertices();
-        let forces = match forces {
-            Some(f) if !f.is_none() => read_frames("forces", f, num_steps, n)?,
-            _ => vec![self.inner.external_forces().to_vec(); num_steps],
-        };
+        let forces = self.read_step_forces("forces", forces, num_steps)?;
         let helpers = py.import("diffipc._frames")?;
         let bar = helpers.call_method1("progress_bar", (num_steps, progress))?;
         let writer = match &frames {
@@ -492,7 +526,7 @@ impl Simulator {
             }
             for (t, f) in forces.iter().enumerate() {
                 let (inner, record) = (&mut self.inner, &mut rollout);
-                let d = py.detach(|| inner.extend_rollout(record, f)).py()?;
+                let d = py.detach(|| on_pool(|| inner.extend_rollout(record, f))).py()?;
                 diagnostics.append(diagnostics_dict(py, &d)?)?;
                 if let Some(w) = &writer {
                     w.call1((t + 1, positions_to_numpy(py, self.inner.positions(), 3)?))?;
@@ -507,20 +541,7 @@ impl Simulator {
             bar.call_method0("close")?;
         }
         result?;
-        let parts = (
-            self.mesh.clone_ref(py),
-            self.material.clone_ref(py),
-            self.solver.clone_ref(py),
-            self.inner.density(),
-            self.inner.fixed_vertices(),
-        )
-            .into_pyobject(py)?;
-        Ok(Rollout {
-            inner: rollout,
-            diagnostics: diagnostics.unbind(),
-            global_material: self.inner.elasticity().parameters().is_global(),
-            parts: parts.unbind(),
-        })
+        self.wrap_rollout(py, rollout, diagnostics)
     }
 
     /// The positions (N, 3); setting them checks them (shape, finite, no inverted element, no
