@@ -23,6 +23,7 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
 import diffipc
+import diffipc.distributed
 import diffipc.collision
 import diffipc.material
 import diffipc.mesh
@@ -571,6 +572,33 @@ def test_rollout_inputs(rollout, dx, dv, frames):
         sim.set_state(*before)
 
 
+@FEW
+@given(frames=hnp.arrays(np.float64, hnp.array_shapes(min_dims=0, max_dims=4, max_side=9), elements=floats),
+       steps=counts, junk=st.sampled_from([None, 3, "x", [None], [1.5], [[]]]))
+def test_batched_rollouts(rollout, frames, steps, junk):
+    sim, r = rollout
+    before = (sim.positions.copy(), sim.velocities.copy())
+    for args in (([sim, sim], 1), ([sim], steps), (junk, 1), ([sim, junk], 1)):
+        try:
+            diffipc.rollout_many(*args)
+        except (ValueError, TypeError) as error:
+            assert str(error)
+            np.testing.assert_array_equal(sim.positions, before[0])
+        sim.set_state(*before)
+    try:
+        diffipc.rollout_many([sim], 2, forces=[frames])
+    except (ValueError, TypeError) as error:
+        assert str(error)
+    sim.set_state(*before)
+    for args in ((junk,), ([r], [frames]), ([r], None, [frames]), ([r, r], [frames]), ([r], junk)):
+        survives(diffipc.backward_many, *args)
+    for args in ((lambda p: sim, junk, 1), (lambda p: sim, [1], steps)):
+        survives(diffipc.distributed.sweep, *args, executor="local")
+    survives(diffipc.distributed.evaluate, junk, 1, executor="local")
+    survives(diffipc.distributed.evaluate, [sim], steps, executor="local")
+    sim.set_state(*before)
+
+
 # ---------------------------------------------------------------------- losses and optimisation
 
 @SETTINGS
@@ -700,6 +728,9 @@ COVERED = {
     "collision.IPCCollisionHandler.point_triangle_distance",
     "collision.SimplifiedCollisionHandler", "collision.SimplifiedCollisionHandler.colliding_pairs",
     "collision.SimplifiedCollisionHandler.potential", "collision.SimplifiedCollisionHandler.compute_self_collision_forces",
+    "rollout_many", "backward_many",
+    # diffipc.distributed (init_local starts a cluster: python/tests/test_distributed.py)
+    "distributed.sweep", "distributed.evaluate",
     # diffipc.losses, diffipc.optim
     "losses.final_position_mse", "losses.centroid_distance", "losses.chamfer_distance",
     "losses.trajectory_positions", "optim.minimize", "optim.fit_material", "optim.optimize_trajectory",
@@ -713,6 +744,8 @@ COVERED = {
 EXEMPT = {
     "verify.Check": "a result record, built by the check functions",
     "optim.History": "a result record, built by optim.minimize",
+    "distributed.Result": "a result record, built by distributed.sweep and evaluate",
+    "distributed.init_local": "starts a Ray cluster; its arguments are Ray's (python/tests/test_distributed.py)",
     "optim.OptimizeResult": "a result record, built by optim.minimize",
     "optim.MaterialFit": "a result record, built by optim.fit_material",
     "optim.TrajectoryResult": "a result record, built by optim.optimize_trajectory",
@@ -739,7 +772,8 @@ def public_callables():
     class that defines them)."""
     found, seen = set(), set()
     modules = []
-    for sub in (diffipc.mesh, diffipc.material, diffipc.collision, diffipc.verify, diffipc.losses, diffipc.optim):
+    for sub in (diffipc.mesh, diffipc.material, diffipc.collision, diffipc.verify, diffipc.losses, diffipc.optim,
+                diffipc.distributed):
         prefix = sub.__name__.split(".")[-1] + "."
         modules.append((prefix, sub, list(getattr(sub, "__all__", []))))
     # diffipc's own names last, so that a class re-exported from a submodule keeps the
