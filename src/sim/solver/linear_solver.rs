@@ -1,51 +1,77 @@
 //! Sparse Cholesky solves of Newton systems, reusing the symbolic factorization while the
 //! sparsity pattern holds.
 
-use faer::Side;
-use faer::linalg::solvers::Solve;
+use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::SparseColMat;
-use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::sparse::linalg::cholesky::{SymbolicCholesky, factorize_symbolic_cholesky};
+use faer::{Conj, Par, Side};
 
 /// A sparse $LL^T$ solver that keeps the last symbolic factorization (elimination tree,
 /// fill-reducing ordering) with the pattern it was computed for: a matrix with the same
 /// pattern only pays the numeric factorization.
+///
+/// The numeric factorization and the triangular solves run sequentially, asked of faer per
+/// call (its `Par` argument) rather than through its global parallelism setting, which
+/// several simulations on threads at once would race on: the Newton systems of a simulation
+/// are a few thousand dofs, where faer's parallel factorization measured slower (5.3 vs 7.3
+/// ms on a 729-vertex cube).
 #[derive(Default)]
 pub(crate) struct CholeskySolver {
-    cached: Option<(Vec<usize>, Vec<usize>, SymbolicLlt<usize>)>,
+    cached: Option<Factorization>,
     /// How many symbolic factorizations were computed (a diagnostic).
     pub(crate) symbolic_factorizations: usize,
+}
+
+/// A symbolic factorization with the pattern it is for, and the buffers of its numeric
+/// factorization (kept: the same sizes serve every matrix of the pattern).
+struct Factorization {
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+    symbolic: SymbolicCholesky<usize>,
+    values: Vec<f64>,
+    scratch: MemBuffer,
 }
 
 impl CholeskySolver {
     /// Solves $A x = b$ for a symmetric positive-definite `matrix` (its lower triangle is
     /// read); `None` if the matrix is not numerically positive definite.
     pub(crate) fn solve(&mut self, matrix: &SparseColMat<usize, f64>, rhs: &[f64]) -> Option<Vec<f64>> {
-        let symbolic = matrix.symbolic();
-        let same = matches!(&self.cached, Some((col_ptr, row_idx, _))
-            if col_ptr.as_slice() == symbolic.col_ptr() && row_idx.as_slice() == symbolic.row_idx());
+        let pattern = matrix.symbolic();
+        let same = matches!(&self.cached, Some(f)
+            if f.col_ptr.as_slice() == pattern.col_ptr() && f.row_idx.as_slice() == pattern.row_idx());
         if !same {
-            let factorization = SymbolicLlt::try_new(symbolic, Side::Lower).ok()?;
-            self.cached = Some((symbolic.col_ptr().to_vec(), symbolic.row_idx().to_vec(), factorization));
+            // faer's defaults (its own choice of ordering and of simplicial or supernodal),
+            // as its high-level `SymbolicLlt` takes them.
+            let symbolic =
+                factorize_symbolic_cholesky(pattern, Side::Lower, Default::default(), Default::default()).ok()?;
+            let scratch = symbolic
+                .factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default())
+                .or(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
+            self.cached = Some(Factorization {
+                col_ptr: pattern.col_ptr().to_vec(),
+                row_idx: pattern.row_idx().to_vec(),
+                values: vec![0.0; symbolic.len_val()],
+                scratch: MemBuffer::try_new(scratch).ok()?,
+                symbolic,
+            });
             self.symbolic_factorizations += 1;
         }
-        let (_, _, factorization) = self.cached.as_ref()?;
-        // Sequential: the Newton systems of a simulation are a few thousand dofs, where faer's
-        // parallel numeric factorization measured slower (5.3 vs 7.3 ms on a 729-vertex cube).
-        let llt =
-            with_sequential_faer(|| Llt::try_new_with_symbolic(factorization.clone(), matrix.as_ref(), Side::Lower))
-                .ok()?;
+        let f = self.cached.as_mut()?;
+        let llt = f
+            .symbolic
+            .factorize_numeric_llt::<f64>(
+                &mut f.values,
+                matrix.as_ref(),
+                Side::Lower,
+                Default::default(),
+                Par::Seq,
+                MemStack::new(&mut f.scratch),
+                Default::default(),
+            )
+            .ok()?;
         let mut x = faer::Mat::from_fn(rhs.len(), 1, |i, _| rhs[i]);
-        llt.solve_in_place(x.as_mut());
+        llt.solve_in_place_with_conj(Conj::No, x.as_mut(), Par::Seq, MemStack::new(&mut f.scratch));
         let solution: Vec<f64> = (0..rhs.len()).map(|i| x[(i, 0)]).collect();
         solution.iter().all(|v| v.is_finite()).then_some(solution)
     }
-}
-
-/// Runs `f` with faer's global parallelism set to sequential, restoring it after.
-fn with_sequential_faer<T>(f: impl FnOnce() -> T) -> T {
-    let previous = faer::get_global_parallelism();
-    faer::set_global_parallelism(faer::Par::Seq);
-    let result = f();
-    faer::set_global_parallelism(previous);
-    result
 }
