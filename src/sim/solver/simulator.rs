@@ -440,6 +440,9 @@ impl Simulator {
             problem.friction =
                 if o.friction_mu > 0.0 { model.lagged_friction(&at, kappa, o.friction_mu)? } else { None };
             let mut converged = false;
+            // E at `at` when known: the line search computes it at the point it accepts, and it
+            // holds unless the stiffness changes after.
+            let mut energy_at: Option<f64> = None;
             for _ in 0..o.max_newton_iterations {
                 let mut gradient = problem.gradient(&at)?;
                 for (g, &free) in gradient.iter_mut().zip(&model.free) {
@@ -462,20 +465,25 @@ impl Simulator {
                 // The Newton decrement -g·Δx is the decrease the quadratic model promises; below
                 // the rounding of E no step can show progress: converged.
                 let decrement = -gradient.iter().zip(&direction).map(|(g, d)| g * d).sum::<f64>();
-                let energy = problem.value(&at)?;
+                let energy = match energy_at {
+                    Some(energy) => energy,
+                    None => problem.value(&at)?,
+                };
                 if decrement <= ROUND_OFF_DECREMENT * energy.abs() {
                     converged = true;
                     break;
                 }
-                let (next, halvings) = match self.line_search(&problem, &at, energy, &direction)? {
-                    LineSearch::Moved(next, halvings) => (next, halvings),
+                let (next, halvings, next_energy) = match self.line_search(&problem, &at, energy, &direction)? {
+                    LineSearch::Moved(next, halvings, next_energy) => (next, halvings, next_energy),
                     LineSearch::Failed(reason) => return Err(Error::NotConverged { what: what(), reason }),
                 };
                 at = next;
+                energy_at = Some(next_energy);
                 diagnostics.newton_iterations += 1;
                 diagnostics.line_search_steps += halvings;
                 let min_distance = at.collisions.compute_minimum_distance(&model.collision_mesh, &at.collision_x)?;
                 if matches!(o.barrier_stiffness, BarrierStiffness::Adaptive { .. }) {
+                    let previous = kappa;
                     kappa = update_barrier_stiffness(
                         prev_min_distance,
                         min_distance,
@@ -485,7 +493,10 @@ impl Simulator {
                         DHAT_EPSILON_SCALE,
                         o.dmin,
                     );
-                    problem.barrier = problem.barrier.with_stiffness(kappa);
+                    if kappa != previous {
+                        problem.barrier = problem.barrier.with_stiffness(kappa);
+                        energy_at = None;
+                    }
                 }
                 prev_min_distance = min_distance;
             }
@@ -613,8 +624,9 @@ impl Simulator {
             if alpha > 0.0 {
                 let trial: Vec<f64> = at.x.iter().zip(direction).map(|(x, d)| x + alpha * d).collect();
                 let next = problem.iterate(trial)?;
-                if problem.value(&next)? <= energy {
-                    return Ok(LineSearch::Moved(next, halvings));
+                let next_energy = problem.value(&next)?;
+                if next_energy <= energy {
+                    return Ok(LineSearch::Moved(next, halvings, next_energy));
                 }
             }
             alpha *= 0.5;
@@ -634,8 +646,8 @@ const ROUND_OFF_DECREMENT: f64 = 1e-10;
 
 /// How a line search ended.
 enum LineSearch {
-    /// At the new iterate, after this many halvings.
-    Moved(Iterate, usize),
+    /// At the new iterate, after this many halvings, with the energy there.
+    Moved(Iterate, usize, f64),
     /// No decrease though the model promises one.
     Failed(String),
 }
