@@ -127,9 +127,43 @@ impl IncrementalPotential<'_> {
             name: "Hessian".into(),
             reason: format!("could not be assembled: {e:?}"),
         })?;
+        if add_within_pattern(&mut elastic, &other) {
+            return Ok(elastic);
+        }
         faer::sparse::ops::add(elastic.as_ref(), other.as_ref())
             .map_err(|e| Error::OutOfRange { name: "Hessian".into(), reason: format!("could not be assembled: {e:?}") })
     }
+}
+
+/// Adds `other` into `matrix` in place when every entry of `other` lies in `matrix`'s
+/// pattern (the masses, and contacts between vertices of one element or with a plane, always
+/// do), returning whether it did; otherwise `matrix` is unchanged. Each entry becomes
+/// `matrix + other` as faer's sparse `add` computes it, without building a new matrix.
+/// Both patterns have sorted rows in every column.
+fn add_within_pattern(matrix: &mut SparseColMat<usize, f64>, other: &SparseColMat<usize, f64>) -> bool {
+    if matrix.nrows() != other.nrows() || matrix.ncols() != other.ncols() {
+        return false;
+    }
+    let mut targets = Vec::with_capacity(other.val().len());
+    for j in 0..other.ncols() {
+        let range = matrix.col_range(j);
+        let rows = &matrix.symbolic().row_idx()[range.clone()];
+        let mut at = 0;
+        for &i in &other.symbolic().row_idx()[other.col_range(j)] {
+            while at < rows.len() && rows[at] < i {
+                at += 1;
+            }
+            if at == rows.len() || rows[at] != i {
+                return false;
+            }
+            targets.push(range.start + at);
+        }
+    }
+    let values = matrix.val_mut();
+    for (&k, &value) in targets.iter().zip(other.val()) {
+        values[k] += value;
+    }
+    true
 }
 
 /// Pushes `scale * matrix` (over collision-mesh dofs) as triplets over full dofs, vertex `v`
