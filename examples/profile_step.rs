@@ -1,5 +1,16 @@
+//! Where a simulator step's time goes.
+//!
+//! `cargo run --release --example profile_step -- [kernels | cube | bunny] [steps]`:
+//! `kernels` times the pieces of a step on a cube of resolution 8 one by one; `cube` and
+//! `bunny` run the Python simulator benchmark's scenes (python/benchmarks/sim.py: cube of
+//! resolution 8 or the bunny voxelized at 12, dropped 5 mm onto the ground, Neo-Hookean
+//! E = 1e5, nu = 0.4, density 1000, dt 0.01, dhat 1e-3, mu 0.2) for `steps` steps (15 by
+//! default) and print the median time per step, Newton iterations and a checksum of the final
+//! positions; with `PROFILE_DUMP=file` the final positions are written there (one `{:e}` per
+//! line, round-trip exact) to compare two builds.
+
 use diffipc::linalg::PSDProjectionMethod;
-use diffipc::sim::{ElasticPotential, Material, TetMesh};
+use diffipc::sim::{ElasticPotential, Material, Simulator, SolverOptions, TetMesh};
 use std::time::Instant;
 fn t<T>(name: &str, f: impl Fn() -> T) -> T {
     let r = f();
@@ -10,7 +21,53 @@ fn t<T>(name: &str, f: impl Fn() -> T) -> T {
     println!("{name}: {:.2} ms", s.elapsed().as_secs_f64() * 200.0);
     r
 }
-fn main() -> diffipc::Result<()> {
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().collect();
+    let steps: usize = args.get(2).map(|s| s.parse()).transpose()?.unwrap_or(15);
+    match args.get(1).map(String::as_str).unwrap_or("kernels") {
+        "kernels" => Ok(kernels()?),
+        scene @ ("cube" | "bunny") => simulate(scene, steps),
+        other => Err(format!("unknown mode {other}: kernels, cube or bunny").into()),
+    }
+}
+
+fn simulate(scene: &str, steps: usize) -> Result<(), Box<dyn std::error::Error>> {
+    let mesh = if scene == "cube" {
+        TetMesh::cube(8, 0.1)?
+    } else {
+        let surface =
+            diffipc::mesh::io::read_mesh(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/meshes/bunny.ply"))?;
+        TetMesh::from_surface(&surface.vertices, &surface.faces, 12)?
+    };
+    let ground = mesh.rest_positions().iter().skip(1).step_by(3).fold(f64::INFINITY, |m, &y| m.min(y)) - 0.005;
+    let options = SolverOptions { friction_mu: 0.2, ..SolverOptions::default() };
+    let elasticity = ElasticPotential::new(&Material::neo_hookean(1e5, 0.4)?);
+    let mut sim = Simulator::new(mesh, elasticity, 1000.0, options)?.with_ground(ground)?;
+    let mut times = Vec::new();
+    let mut newton = 0;
+    for _ in 0..steps {
+        let d = sim.step()?;
+        times.push(d.seconds * 1e3);
+        newton += d.newton_iterations;
+    }
+    let total: f64 = times.iter().sum();
+    times.sort_by(f64::total_cmp);
+    let checksum: f64 = sim.positions().iter().enumerate().map(|(i, x)| x * (1.0 + (i % 7) as f64)).sum();
+    println!(
+        "{scene}: {} vertices, median {:.2} ms/step (mean {:.2}), {:.2} Newton iterations/step, checksum {checksum:.17e}",
+        sim.mesh().num_vertices(),
+        times[times.len() / 2],
+        total / steps as f64,
+        newton as f64 / steps as f64
+    );
+    if let Ok(path) = std::env::var("PROFILE_DUMP") {
+        let text: String = sim.positions().iter().map(|x| format!("{x:e}\n")).collect();
+        std::fs::write(path, text)?;
+    }
+    Ok(())
+}
+
+fn kernels() -> diffipc::Result<()> {
     let mesh = TetMesh::cube(8, 0.1)?;
     let el = ElasticPotential::new(&Material::neo_hookean(1e5, 0.4)?);
     let x0 = mesh.rest_positions().to_vec();
