@@ -548,21 +548,11 @@ impl Simulator {
             if step_norm <= f64::EPSILON * bbox_diagonal {
                 break;
             }
-            let end: Vec<f64> = at.x.iter().zip(&direction).map(|(x, d)| x + d).collect();
-            let collision_end = model.collision_mesh.vertices(&end)?;
-            let ccd = compute_collision_free_stepsize_assuming_intersection_free(
-                &model.collision_mesh,
-                &at.collision_x,
-                &collision_end,
-                o.broad_phase,
-                o.dmin,
-                &TightInclusionCcd::default(),
-            )?;
-            if ccd.min(plane_step_bound(&model.collision_mesh, &at.collision_x, &collision_end, o.dmin)) < 1.0 {
+            if self.collision_free_fraction(at, &direction)? < 1.0 {
                 break;
             }
             let energy = problem.value(at)?;
-            let next = problem.iterate(end)?;
+            let next = problem.iterate(at.x.iter().zip(&direction).map(|(x, d)| x + d).collect())?;
             if problem.value(&next)? > energy + ROUND_OFF_DECREMENT * energy.abs() {
                 break;
             }
@@ -599,6 +589,23 @@ impl Simulator {
         Ok((self.kappa.unwrap_or(0.0).max(kappa0), kappa_max))
     }
 
+    /// The largest fraction of the step `direction` from `at` the CCD proves collision free
+    /// (tight-inclusion CCD for self-contact with $d_{min}$, the exact bound for the planes).
+    fn collision_free_fraction(&self, at: &Iterate, direction: &[f64]) -> Result<f64> {
+        let (o, mesh) = (&self.model.options, &self.model.collision_mesh);
+        let end: Vec<f64> = at.x.iter().zip(direction).map(|(x, d)| x + d).collect();
+        let collision_end = mesh.vertices(&end)?;
+        let ccd = compute_collision_free_stepsize_assuming_intersection_free(
+            mesh,
+            &at.collision_x,
+            &collision_end,
+            o.broad_phase,
+            o.dmin,
+            &TightInclusionCcd::default(),
+        )?;
+        Ok(ccd.min(plane_step_bound(mesh, &at.collision_x, &collision_end, o.dmin)))
+    }
+
     /// Backtracking from the largest collision-free fraction of `direction`: halves until the
     /// energy does not increase from `energy` (its value at `at`).
     fn line_search(
@@ -609,17 +616,8 @@ impl Simulator {
         direction: &[f64],
     ) -> Result<LineSearch> {
         let o = &self.model.options;
-        let end: Vec<f64> = at.x.iter().zip(direction).map(|(x, d)| x + d).collect();
-        let collision_end = self.model.collision_mesh.vertices(&end)?;
-        let ccd = compute_collision_free_stepsize_assuming_intersection_free(
-            &self.model.collision_mesh,
-            &at.collision_x,
-            &collision_end,
-            o.broad_phase,
-            o.dmin,
-            &TightInclusionCcd::default(),
-        )?;
-        let mut alpha = ccd.min(plane_step_bound(&self.model.collision_mesh, &at.collision_x, &collision_end, o.dmin));
+        let ccd = self.collision_free_fraction(at, direction)?;
+        let mut alpha = ccd;
         for halvings in 0..=o.max_line_search_steps {
             if alpha > 0.0 {
                 let trial: Vec<f64> = at.x.iter().zip(direction).map(|(x, d)| x + alpha * d).collect();
