@@ -444,16 +444,8 @@ impl Simulator {
             // holds unless the stiffness changes after.
             let mut energy_at: Option<f64> = None;
             for _ in 0..o.max_newton_iterations {
-                let mut gradient = problem.gradient(&at)?;
-                for (g, &free) in gradient.iter_mut().zip(&model.free) {
-                    if !free {
-                        *g = 0.0;
-                    }
-                }
-                let mut hessian = problem.hessian(&at, PSDProjectionMethod::Clamp)?;
-                fix_dofs(&mut hessian, &model.free);
-                let rhs: Vec<f64> = gradient.iter().map(|g| -g).collect();
-                let direction = self.linear_solver.solve(&hessian, &rhs).ok_or_else(|| Error::NotConverged {
+                let (gradient, direction) = self.newton_direction(&problem, &at, PSDProjectionMethod::Clamp)?;
+                let direction = direction.ok_or_else(|| Error::NotConverged {
                     what: what(),
                     reason: "the Newton system is not positive definite (sparse Cholesky failed)".into(),
                 })?;
@@ -528,35 +520,50 @@ impl Simulator {
         Ok((diagnostics, record))
     }
 
+    /// The gradient of `problem` at `at` (zero on fixed dofs) and the Newton step of its
+    /// Hessian with local Hessians projected by `psd` (fixed rows and columns those of the
+    /// identity); no step when the system is not positive definite.
+    fn newton_direction(
+        &mut self,
+        problem: &IncrementalPotential,
+        at: &Iterate,
+        psd: PSDProjectionMethod,
+    ) -> Result<(Vec<f64>, Option<Vec<f64>>)> {
+        let free = &self.model.free;
+        let mut gradient = problem.gradient(at)?;
+        for (g, &free) in gradient.iter_mut().zip(free) {
+            if !free {
+                *g = 0.0;
+            }
+        }
+        let mut hessian = problem.hessian(at, psd)?;
+        fix_dofs(&mut hessian, free);
+        let rhs: Vec<f64> = gradient.iter().map(|g| -g).collect();
+        let direction = self.linear_solver.solve(&hessian, &rhs);
+        Ok((gradient, direction))
+    }
+
     /// Up to [`SolverOptions::polish_steps`] exact Newton steps from the converged `at`; stops
     /// at the first that the exact Hessian, the CCD or the energy refuses.
     fn polish(&mut self, problem: &IncrementalPotential, at: &mut Iterate, bbox_diagonal: f64) -> Result<()> {
-        let model = Arc::clone(&self.model);
-        let o = &model.options;
-        for _ in 0..o.polish_steps {
-            let mut gradient = problem.gradient(at)?;
-            for (g, &free) in gradient.iter_mut().zip(&model.free) {
-                if !free {
-                    *g = 0.0;
-                }
-            }
-            let mut hessian = problem.hessian(at, PSDProjectionMethod::None)?;
-            fix_dofs(&mut hessian, &model.free);
-            let rhs: Vec<f64> = gradient.iter().map(|g| -g).collect();
-            let Some(direction) = self.linear_solver.solve(&hessian, &rhs) else { break };
+        let mut energy = None;
+        for _ in 0..self.model.options.polish_steps {
+            let (_, Some(direction)) = self.newton_direction(problem, at, PSDProjectionMethod::None)? else { break };
             let step_norm = direction.iter().fold(0.0_f64, |m, d| m.max(d.abs()));
-            if step_norm <= f64::EPSILON * bbox_diagonal {
+            if step_norm <= f64::EPSILON * bbox_diagonal || self.collision_free_fraction(at, &direction)? < 1.0 {
                 break;
             }
-            if self.collision_free_fraction(at, &direction)? < 1.0 {
-                break;
-            }
-            let energy = problem.value(at)?;
+            let current = match energy {
+                Some(e) => e,
+                None => problem.value(at)?,
+            };
             let next = problem.iterate(at.x.iter().zip(&direction).map(|(x, d)| x + d).collect())?;
-            if problem.value(&next)? > energy + ROUND_OFF_DECREMENT * energy.abs() {
+            let next_energy = problem.value(&next)?;
+            if next_energy > current + ROUND_OFF_DECREMENT * current.abs() {
                 break;
             }
             *at = next;
+            energy = Some(next_energy);
         }
         Ok(())
     }
