@@ -50,7 +50,7 @@ impl IncrementalPotential<'_> {
     }
 
     /// The friction velocities $(x - x_t)/h$ on the collision mesh.
-    fn velocities(&self, collision_x: &[f64]) -> Vec<f64> {
+    pub(crate) fn velocities(&self, collision_x: &[f64]) -> Vec<f64> {
         let h = self.options.dt;
         collision_x.iter().zip(&self.collision_x_t).map(|(x, x0)| (x - x0) / h).collect()
     }

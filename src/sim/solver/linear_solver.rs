@@ -2,8 +2,10 @@
 //! sparsity pattern holds.
 
 use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::solvers::Solve;
 use faer::sparse::SparseColMat;
 use faer::sparse::linalg::cholesky::{SymbolicCholesky, factorize_symbolic_cholesky};
+use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
 use faer::{Conj, Par, Side};
 
 /// A sparse $LL^T$ solver that keeps the last symbolic factorization (elimination tree,
@@ -69,9 +71,24 @@ impl CholeskySolver {
                 Default::default(),
             )
             .ok()?;
-        let mut x = faer::Mat::from_fn(rhs.len(), 1, |i, _| rhs[i]);
-        llt.solve_in_place_with_conj(Conj::No, x.as_mut(), Par::Seq, MemStack::new(&mut f.scratch));
-        let solution: Vec<f64> = (0..rhs.len()).map(|i| x[(i, 0)]).collect();
-        solution.iter().all(|v| v.is_finite()).then_some(solution)
+        solve_column(rhs, |x| llt.solve_in_place_with_conj(Conj::No, x, Par::Seq, MemStack::new(&mut f.scratch)))
     }
+
+    /// [`Self::solve`], or where the matrix is not positive definite (an exact, unprojected
+    /// Hessian can be indefinite) faer's sparse LU; `None` if that fails too.
+    pub(crate) fn solve_or_lu(&mut self, matrix: &SparseColMat<usize, f64>, rhs: &[f64]) -> Option<Vec<f64>> {
+        if let Some(x) = self.solve(matrix, rhs) {
+            return Some(x);
+        }
+        let lu = Lu::try_new_with_symbolic(SymbolicLu::try_new(matrix.symbolic()).ok()?, matrix.as_ref()).ok()?;
+        solve_column(rhs, |x| lu.solve_in_place(x))
+    }
+}
+
+/// `rhs` as a column solved in place by `solve`; `None` unless every entry is finite.
+fn solve_column(rhs: &[f64], solve: impl FnOnce(faer::MatMut<'_, f64>)) -> Option<Vec<f64>> {
+    let mut x = faer::Mat::from_fn(rhs.len(), 1, |i, _| rhs[i]);
+    solve(x.as_mut());
+    let solution: Vec<f64> = (0..rhs.len()).map(|i| x[(i, 0)]).collect();
+    solution.iter().all(|v| v.is_finite()).then_some(solution)
 }

@@ -26,9 +26,7 @@
 
 use std::sync::Arc;
 
-use faer::linalg::solvers::Solve;
 use faer::sparse::SparseColMat;
-use faer::sparse::linalg::solvers::Lu;
 
 use super::linear_solver::CholeskySolver;
 use super::simulator::Model;
@@ -239,7 +237,7 @@ impl Rollout {
             let rhs: Vec<f64> = (0..ndof).map(|k| if free[k] { x_bar[t + 1][k] } else { 0.0 }).collect();
             let mut system = hessian.clone();
             super::simulator::fix_dofs(&mut system, free);
-            let w = solve_exact(&mut solver, &system, &rhs).ok_or_else(|| Error::NotConverged {
+            let w = solver.solve_or_lu(&system, &rhs).ok_or_else(|| Error::NotConverged {
                 what: format!("the backward pass of step {}", t + 1),
                 reason: "the exact Hessian at the step's solution is singular".into(),
             })?;
@@ -277,8 +275,7 @@ impl Rollout {
                 let cm = &m.collision_mesh;
                 let w_c = cm.vertices(&w)?;
                 let zero = vec![0.0; w_c.len()];
-                let velocities: Vec<f64> =
-                    at.collision_x.iter().zip(&problem.collision_x_t).map(|(x, x0)| (x - x0) / h).collect();
+                let velocities = problem.velocities(&at.collision_x);
                 let normal = problem.barrier.with_stiffness(record.friction_stiffness);
                 let lag = &lag_at.collision_x;
                 let unit = potential.force(collisions, cm, lag, &zero, &velocities, &normal, o.dmin, true)?;
@@ -307,23 +304,6 @@ impl Rollout {
         }
         Ok(Gradients { initial_positions, initial_velocities, ..gradients })
     }
-}
-
-/// Solves $A x = b$ with the exact Hessian: Cholesky when it is positive definite (the usual
-/// case at a strict minimum, the mass term dominating), sparse LU otherwise.
-fn solve_exact(cholesky: &mut CholeskySolver, matrix: &SparseColMat<usize, f64>, rhs: &[f64]) -> Option<Vec<f64>> {
-    if let Some(x) = cholesky.solve(matrix, rhs) {
-        return Some(x);
-    }
-    let lu = Lu::try_new_with_symbolic(
-        faer::sparse::linalg::solvers::SymbolicLu::try_new(matrix.symbolic()).ok()?,
-        matrix.as_ref(),
-    )
-    .ok()?;
-    let mut x = faer::Mat::from_fn(rhs.len(), 1, |i, _| rhs[i]);
-    lu.solve_in_place(x.as_mut());
-    let solution: Vec<f64> = (0..rhs.len()).map(|i| x[(i, 0)]).collect();
-    solution.iter().all(|v| v.is_finite()).then_some(solution)
 }
 
 /// $A x$ for a sparse `matrix` holding all its entries.
