@@ -4,13 +4,13 @@
 //! those of running them one by one (what runs in parallel is whole simulations; each one's
 //! arithmetic is unchanged).
 
-use diffipc::sim::{Gradients, Rollout as CoreRollout, Simulator as CoreSimulator, StepDiagnostics};
+use diffipc::sim::{Gradients, Rollout as CoreRollout, Simulator as CoreSimulator};
 use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
 use rayon::prelude::*;
 
-use crate::convert::Count;
+use crate::convert::{Count, to_py_err_with};
 use crate::rollout::Rollout;
 use crate::simulator::{Simulator, diagnostics_dict};
 
@@ -57,15 +57,11 @@ fn type_name(obj: &Bound<'_, PyAny>) -> String {
     obj.get_type().name().map_or_else(|_| "?".to_owned(), |n| n.to_string())
 }
 
-/// `label`'s core error as the exception type `to_py_err` gives it (RuntimeError for a solve
-/// that did not converge, ValueError otherwise), its message prefixed by `label` and followed
-/// by `tail`.
+/// `label`'s core error as the exception type [`to_py_err_with`] gives it, its message
+/// prefixed by `label` and followed by `tail`.
 fn labelled(label: &str, error: diffipc::Error, tail: &str) -> PyErr {
     let message = format!("{label}: {error}{tail}");
-    match error {
-        diffipc::Error::NotConverged { .. } => PyRuntimeError::new_err(message),
-        _ => PyValueError::new_err(message),
-    }
+    to_py_err_with(&error, message)
 }
 
 /// One simulation's share of `rollout_many`.
@@ -73,7 +69,6 @@ struct Job<'a> {
     sim: &'a mut CoreSimulator,
     forces: Vec<Vec<f64>>,
     rollout: CoreRollout,
-    diagnostics: Vec<StepDiagnostics>,
     /// The step (0-based, of this call) that failed, and why.
     failure: Option<(usize, diffipc::Error)>,
 }
@@ -146,18 +141,15 @@ pub fn rollout_many(
         .zip(forces)
         .map(|(sim, forces)| {
             let rollout = sim.inner.empty_rollout();
-            Job { sim: &mut sim.inner, forces, rollout, diagnostics: Vec::new(), failure: None }
+            Job { sim: &mut sim.inner, forces, rollout, failure: None }
         })
         .collect();
     py.detach(|| {
         jobs.par_iter_mut().for_each(|job| {
             for (t, f) in job.forces.iter().enumerate() {
-                match job.sim.extend_rollout(&mut job.rollout, f) {
-                    Ok(d) => job.diagnostics.push(d),
-                    Err(e) => {
-                        job.failure = Some((t, e));
-                        break;
-                    }
+                if let Err(e) = job.sim.extend_rollout(&mut job.rollout, f) {
+                    job.failure = Some((t, e));
+                    break;
                 }
                 if let Some(bar) = &bar {
                     // A display error is dropped: raising it would discard the rollouts of
@@ -177,12 +169,12 @@ pub fn rollout_many(
         if let Some((t, e)) = job.failure {
             failures.push((i, t, e));
         }
-        records.push((job.rollout, job.diagnostics));
+        records.push(job.rollout);
     }
     let mut rollouts = Vec::with_capacity(records.len());
-    for (sim, (rollout, diagnostics)) in refs.iter().zip(records) {
+    for (sim, rollout) in refs.iter().zip(records) {
         let list = PyList::empty(py);
-        for d in &diagnostics {
+        for d in &rollout.diagnostics {
             list.append(diagnostics_dict(py, d)?)?;
         }
         rollouts.push(sim.wrap_rollout(py, rollout, list)?);

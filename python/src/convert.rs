@@ -7,9 +7,16 @@ use pyo3::prelude::*;
 /// A core error as a Python exception carrying its message: `RuntimeError` for a solve that
 /// did not converge, `ValueError` for bad input.
 pub fn to_py_err(error: diffipc::Error) -> PyErr {
+    let message = error.to_string();
+    to_py_err_with(&error, message)
+}
+
+/// The exception type [`to_py_err`] gives `error`, with `message` (the error's text with
+/// more said around it).
+pub fn to_py_err_with(error: &diffipc::Error, message: String) -> PyErr {
     match error {
-        diffipc::Error::NotConverged { .. } => pyo3::exceptions::PyRuntimeError::new_err(error.to_string()),
-        _ => PyValueError::new_err(error.to_string()),
+        diffipc::Error::NotConverged { .. } => pyo3::exceptions::PyRuntimeError::new_err(message),
+        _ => PyValueError::new_err(message),
     }
 }
 
