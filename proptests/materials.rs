@@ -2,11 +2,16 @@
 //! Hessian vs autodiff (1e-8), autodiff vs central differences, on random rest tetrahedra at
 //! scales 1e-2 to 10, for general deformations, near rest, nearly flat ($\det F$ down to
 //! 1e-3) and, for the models that allow it, inverted elements; and the derivatives with
-//! respect to Young's modulus and Poisson's ratio against autodiff over 14 inputs.
+//! respect to Young's modulus and Poisson's ratio against autodiff over 14 inputs; the
+//! closed-form eigensystem of $\partial P/\partial F$ against a numerical one, and the element
+//! Hessian projected with it against its autodiff twin (autodiff $\partial^2\Psi/\partial
+//! F^2$, numerical projection).
 
+use diffipc::linalg::PSDProjectionMethod;
 use diffipc::scalar::{Energy, Scalar, autodiff_hessian};
 use diffipc::sim::MaterialModel;
 use diffipc::sim::material::ElementEnergy;
+use diffipc::sim::material::eigensystem::{signed_svd, symmetric_eigen3};
 use diffipc::sim::tet_mesh::deformation_gradient;
 use diffipc::verify::{CheckOptions, check_at_best_step, relative_error};
 use nalgebra::{Matrix3, Rotation3, SVector, Unit, Vector3};
@@ -101,6 +106,41 @@ fn check(
     prop_assert!(check.hessian_handwritten_vs_autodiff <= 1e-8, "{check:?}");
     prop_assert!(check.gradient_autodiff_vs_finite_difference <= 1e-5, "{check:?}");
     prop_assert!(check.hessian_autodiff_vs_finite_difference <= 1e-5, "{check:?}");
+    check_projection(model, &energy, &f, &x)
+}
+
+/// The closed-form eigensystem of $\partial P/\partial F$ (signed SVD, eigenvalues) against a
+/// numerical eigen-decomposition, and the projected element Hessian against its autodiff twin.
+fn check_projection(
+    model: MaterialModel,
+    energy: &ElementEnergy,
+    f: &Matrix3<f64>,
+    x: &SVector<f64, 12>,
+) -> Result<(), TestCaseError> {
+    let svd = signed_svd(f);
+    let reconstructed = svd.u * Matrix3::from_diagonal(&svd.sigma) * svd.v.transpose();
+    prop_assert!((reconstructed - f).amax() <= 1e-13 * f.amax(), "{f} vs {reconstructed}");
+    prop_assert!((svd.u.determinant() - 1.0).abs() < 1e-12 && (svd.v.determinant() - 1.0).abs() < 1e-12);
+    prop_assert!(svd.sigma[0] >= svd.sigma[1] && svd.sigma[1] >= svd.sigma[2].abs());
+    let stretch = model.stretch_hessian(&svd.sigma, &energy.parameters);
+    let mut analytic: Vec<f64> =
+        symmetric_eigen3(&stretch.scaling).0.iter().chain(&stretch.flip).chain(&stretch.twist).copied().collect();
+    let dp = model.first_piola_derivative(f, &energy.parameters);
+    let mut numeric: Vec<f64> = ((dp + dp.transpose()) * 0.5).symmetric_eigenvalues().iter().copied().collect();
+    analytic.sort_by(f64::total_cmp);
+    numeric.sort_by(f64::total_cmp);
+    let scale = numeric.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    for (a, n) in analytic.iter().zip(&numeric) {
+        prop_assert!((a - n).abs() <= 1e-9 * scale, "{model:?} eigenvalues {analytic:?} vs {numeric:?}");
+    }
+    for method in [PSDProjectionMethod::Clamp, PSDProjectionMethod::Abs] {
+        let (got, twin) = (energy.projected_hessian(x, method), energy.autodiff_projected_hessian(x, method));
+        // Rounding is relative to the exact Hessian, which can be far larger than its projection.
+        let scale = energy.projected_hessian(x, PSDProjectionMethod::None).amax();
+        prop_assert!((got - twin).amax() <= 1e-9 * scale, "{model:?} {method:?}: {:e}", (got - twin).amax() / scale);
+        let min = got.symmetric_eigenvalues().min();
+        prop_assert!(min >= -1e-10 * scale, "{model:?} {method:?} not PSD: {min:e} of {scale:e}");
+    }
     Ok(())
 }
 

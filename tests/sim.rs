@@ -402,8 +402,7 @@ fn element_energy_of_a_mesh_uses_its_rest_geometry() {
 }
 
 #[test]
-fn element_projected_hessian_equals_the_full_projection() {
-    use diffipc::linalg::project_to_psd;
+fn element_projected_hessian_is_the_projected_stress_derivative() {
     // A rough mesh (irregular rest shapes) and strains from rest to inverted elements.
     let mesh = TetMesh::cube(2, 0.5).expect("a cube");
     for model in MODELS {
@@ -426,14 +425,17 @@ fn element_projected_hessian_equals_the_full_projection() {
                     continue;
                 }
                 let hessian = energy.hessian(&local);
-                for method in [PSDProjectionMethod::None, PSDProjectionMethod::Clamp, PSDProjectionMethod::Abs] {
-                    let expected = project_to_psd(&hessian, method);
+                assert_eq!(energy.projected_hessian(&local, PSDProjectionMethod::None), hessian);
+                for method in [PSDProjectionMethod::Clamp, PSDProjectionMethod::Abs] {
+                    // The closed-form projection against autodiff and a numerical eigen-decomposition.
+                    let expected = energy.autodiff_projected_hessian(&local, method);
                     let got = energy.projected_hessian(&local, method);
                     assert!(
-                        (got - expected).amax() <= 1e-12 * hessian.amax(),
+                        (got - expected).amax() <= 1e-10 * hessian.amax(),
                         "{model:?} {amplitude} element {e} {method:?}: {:e}",
                         (got - expected).amax() / hessian.amax()
                     );
+                    assert!(got.symmetric_eigenvalues().min() >= -1e-12 * hessian.amax());
                 }
             }
         }

@@ -15,4 +15,4 @@ pub use project_to_pd::project_to_pd;
 pub use project_to_psd::project_to_psd;
 pub use psd_projection_method::PSDProjectionMethod;
 
-pub(crate) use project_translation_invariant::{helmert, project_reduced, project_to_psd_translation_invariant};
+pub(crate) use project_translation_invariant::project_to_psd_translation_invariant;

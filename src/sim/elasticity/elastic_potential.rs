@@ -15,8 +15,9 @@ use crate::sim::material::{ElementEnergy, Lame, Material, MaterialModel};
 
 /// The elastic energy $\Psi(x) = \sum_e V_e \Psi(F_e(x))$ of a [`TetMesh`] at positions $x$
 /// (flat row-major, `mesh.ndof()` values) for a material model with global or per-element
-/// parameters; gradient dense, Hessian sparse (faer CSC), each element's local Hessian
-/// optionally projected to PSD first.
+/// parameters; gradient dense, Hessian sparse (faer CSC), each element's stress derivative
+/// $\partial P/\partial F$ optionally projected to PSD first
+/// ([`ElementEnergy::projected_hessian`]).
 ///
 /// Derivatives come from the handwritten kernels by default, from autodiff with
 /// [`Self::with_derivatives`]. The Neo-Hookean model is undefined for inverted elements:
@@ -191,26 +192,21 @@ impl ElasticPotential {
         Ok(gradient)
     }
 
-    /// $\nabla^2\Psi(x)$, `ndof x ndof` sparse, each element's Hessian projected by `psd`
-    /// first ([`PSDProjectionMethod::None`] for the exact Hessian).
+    /// $\nabla^2\Psi(x)$, `ndof x ndof` sparse, each element's stress derivative projected by
+    /// `psd` in deformation-gradient space first ([`ElementEnergy::projected_hessian`];
+    /// [`PSDProjectionMethod::None`] for the exact Hessian).
     pub fn hessian(&self, mesh: &TetMesh, x: &[f64], psd: PSDProjectionMethod) -> Result<SparseColMat<usize, f64>> {
         self.check_derivable(mesh, x)?;
         let mut assembly = HessianAssembly::new(mesh.hessian_pattern().clone());
-        // The handwritten path projects each element from its stress derivative
-        // (ElementEnergy::projected_hessian) and scatters at blocks found once per mesh.
-        match self.derivatives {
-            Derivatives::Handwritten => assembly.add_local_hessians_at::<12, 4>(mesh.hessian_blocks(), |e| {
-                self.element_energy(mesh, e).projected_hessian(&mesh.element_positions(e, x), psd)
-            })?,
-            // Ψ(F) depends on differences of the corners only (F = Ds Dm⁻¹), so each
-            // projection can run on the 9x9 block orthogonal to translations.
-            Derivatives::Autodiff => assembly.add_translation_invariant_local_hessians::<12, _>(
-                &Self::elements(mesh),
-                x,
-                |element, local| autodiff_hessian(&self.element_energy(mesh, element.index), local).2,
-                psd,
-            ),
-        }
+        // Each element's stress derivative is projected in deformation-gradient space
+        // (ElementEnergy::projected_hessian) and scattered at blocks found once per mesh.
+        assembly.add_local_hessians_at::<12, 4>(mesh.hessian_blocks(), |e| {
+            let (energy, local) = (self.element_energy(mesh, e), mesh.element_positions(e, x));
+            match self.derivatives {
+                Derivatives::Handwritten => energy.projected_hessian(&local, psd),
+                Derivatives::Autodiff => energy.autodiff_projected_hessian(&local, psd),
+            }
+        })?;
         Ok(assembly.into_sparse())
     }
 

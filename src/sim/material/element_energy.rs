@@ -3,8 +3,8 @@
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
 use super::{Lame, MaterialModel};
-use crate::linalg::{PSDProjectionMethod, helmert, project_reduced};
-use crate::scalar::{Energy, Handwritten, Scalar};
+use crate::linalg::{PSDProjectionMethod, project_to_psd};
+use crate::scalar::{Energy, Handwritten, Scalar, autodiff_hessian};
 use crate::sim::tet_mesh::{deformation_gradient, shape_gradients};
 
 /// $W(x) = V \Psi(F(x))$ for the row-flattened corners $x = (x_0, \dots, x_3)$ of a
@@ -58,28 +58,30 @@ impl ElementEnergy {
         deformation_gradient(x, &self.rest_shape_inverse)
     }
 
-    /// The Hessian projected onto the positive semi-definite cone by `method`
-    /// ([`crate::linalg::project_to_psd`] of [`Handwritten::hessian`], to rounding).
-    ///
-    /// $W$ depends on differences of the corners only, so the projection runs on the 9x9
-    /// block $R = Q H Q^T$ orthogonal to translations ($Q = \text{Helmert} \otimes I_3$), which
-    /// is the congruence $V \Gamma^T \frac{\partial P}{\partial F} \Gamma$ with the Helmert
-    /// combinations $\gamma_r = \sum_a Q_{ra} \nabla N_a$ of the shape gradients in place of
-    /// them: the 12x12 Hessian is built only if the projection leaves it unchanged.
+    /// The Hessian with the stress derivative projected onto the positive semi-definite cone
+    /// by `method` in deformation-gradient space: $V B^T [\partial P/\partial F]_+ B$, PSD as
+    /// a congruence of a PSD matrix (Teran et al. 2005). The projection is closed-form from
+    /// the eigensystem of $\partial P/\partial F$ ([`MaterialModel::projected_stress_derivative`]:
+    /// a 3x3 SVD instead of a 9x9 or 12x12 eigen-decomposition); its autodiff twin is
+    /// [`Self::autodiff_projected_hessian`]. [`PSDProjectionMethod::None`] gives the exact
+    /// Hessian.
     pub fn projected_hessian(&self, x: &SVector<f64, 12>, method: PSDProjectionMethod) -> SMatrix<f64, 12, 12> {
-        let dp = self.stress_derivative(x);
-        if method == PSDProjectionMethod::None {
-            return self.hessian_of(&dp);
-        }
-        if !dp.iter().all(|v| v.is_finite()) {
-            return SMatrix::from_element(f64::NAN);
-        }
-        let g = shape_gradients(&self.rest_shape_inverse);
-        let h = helmert(4);
-        let gamma: [Vector3<f64>; 3] = std::array::from_fn(|r| (0..4).map(|a| g[a] * h[r][a]).sum());
-        let mut reduced = [0.0; 81];
-        congruence(&gamma, &dp, self.rest_volume, &mut reduced);
-        project_reduced(&mut reduced, 4, 3, method, || self.hessian_of(&dp))
+        let f = self.deformation_gradient(x);
+        self.hessian_of(&self.model.projected_stress_derivative(&f, &self.parameters, method))
+    }
+
+    /// [`Self::projected_hessian`] with $\partial^2\Psi/\partial F^2$ by forward-mode autodiff
+    /// of the energy density and projected by a numerical eigen-decomposition
+    /// ([`project_to_psd`]).
+    pub fn autodiff_projected_hessian(
+        &self,
+        x: &SVector<f64, 12>,
+        method: PSDProjectionMethod,
+    ) -> SMatrix<f64, 12, 12> {
+        let f = self.deformation_gradient(x);
+        let density = Density { model: self.model, parameters: self.parameters };
+        let (_, _, a) = autodiff_hessian(&density, &SVector::from_column_slice(f.as_slice()));
+        self.hessian_of(&project_to_psd(&((a + a.transpose()) * 0.5), method))
     }
 
     /// $\frac{\partial \operatorname{vec} P}{\partial \operatorname{vec} F}$ at $F(x)$,
@@ -162,5 +164,18 @@ fn congruence<const K: usize>(g: &[Vector3<f64>; K], a: &SMatrix<f64, 9, 9>, s: 
                 }
             }
         }
+    }
+}
+
+/// $\Psi(F)$ over $\operatorname{vec}(F)$, for autodiff in deformation-gradient space.
+struct Density {
+    model: MaterialModel,
+    parameters: Lame<f64>,
+}
+
+impl Energy<9> for Density {
+    fn value<D: Scalar>(&self, f: &SVector<D, 9>) -> D {
+        let p = Lame { mu: D::from(self.parameters.mu), lambda: D::from(self.parameters.lambda) };
+        self.model.energy_density(&Matrix3::from_column_slice(f.as_slice()), &p)
     }
 }

@@ -17,9 +17,10 @@
 //! derivatives (of the implicit function $e_1(F)$, $\partial e_1 / \partial F = R$).
 //! The rotation itself ([`polar_rotation`]) is f64 only; the handwritten kernels use it.
 
-use nalgebra::{Matrix3, SMatrix};
+use nalgebra::{Matrix3, SMatrix, Vector3};
 
 use super::Lame;
+use super::eigensystem::StretchHessian;
 use super::invariants::{axial, cofactor, determinant, determinant_hessian, squared_norm, vec9};
 use crate::scalar::{Scalar, re};
 
@@ -123,4 +124,31 @@ pub fn parameter_gradient(f: &Matrix3<f64>) -> [f64; 2] {
 pub fn first_piola_parameter_derivative(f: &Matrix3<f64>) -> [Matrix3<f64>; 2] {
     let (r, _) = polar_rotation(f);
     [(f - r) * 2.0, cofactor(f) * (f.determinant() - 1.0)]
+}
+
+/// The eigensystem of $\partial^2\Psi/\partial F^2$ at signed singular values $\sigma$
+/// ([`super::eigensystem`]): $\hat\Psi = \mu\sum_i(\sigma_i - 1)^2 + \frac\lambda2(J - 1)^2$,
+/// $\hat\Psi_i = 2\mu(\sigma_i - 1) + \lambda(J - 1)\sigma_j\sigma_k$, so the flip of the pair
+/// $(i, j)$ opposite $k$ is $2\mu - \lambda(J - 1)\sigma_k$ and the twist $2\mu -
+/// \frac{4\mu}{\sigma_i + \sigma_j} + \lambda(J - 1)\sigma_k$ (unbounded where $\sigma_i +
+/// \sigma_j = 0$, where the rotation jumps); $\partial^2\hat\Psi/\partial\sigma_i^2 = 2\mu +
+/// \lambda(\sigma_j\sigma_k)^2$ and $\partial^2\hat\Psi/\partial\sigma_i\partial\sigma_j =
+/// \lambda(2J - 1)\sigma_k$.
+pub fn stretch_hessian(sigma: &Vector3<f64>, p: &Lame<f64>) -> StretchHessian {
+    let j = sigma[0] * sigma[1] * sigma[2];
+    StretchHessian {
+        scaling: Matrix3::from_fn(|r, s| {
+            if r == s {
+                let pair = sigma[(r + 1) % 3] * sigma[(r + 2) % 3];
+                2.0 * p.mu + p.lambda * pair * pair
+            } else {
+                p.lambda * (2.0 * j - 1.0) * sigma[3 - r - s]
+            }
+        }),
+        flip: std::array::from_fn(|k| 2.0 * p.mu - p.lambda * (j - 1.0) * sigma[k]),
+        twist: std::array::from_fn(|k| {
+            let sum = sigma[(k + 1) % 3] + sigma[(k + 2) % 3];
+            2.0 * p.mu - 4.0 * p.mu / sum + p.lambda * (j - 1.0) * sigma[k]
+        }),
+    }
 }

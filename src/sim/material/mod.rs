@@ -10,6 +10,7 @@
 //! All three densities are linear in their two parameters, $\Psi = \mu \Psi_\mu(F) + \lambda
 //! \Psi_\lambda(F)$, which makes derivatives with respect to them closed-form.
 
+pub mod eigensystem;
 mod element_energy;
 pub mod fixed_corotated;
 pub mod invariants;
@@ -20,9 +21,11 @@ pub mod stable_neo_hookean;
 pub use element_energy::ElementEnergy;
 pub use lame::{Lame, check_youngs_poisson};
 
-use nalgebra::{Matrix2, Matrix3, SMatrix};
+use eigensystem::StretchHessian;
+use nalgebra::{Matrix2, Matrix3, SMatrix, Vector3};
 
 use crate::error::Result;
+use crate::linalg::PSDProjectionMethod;
 use crate::scalar::Scalar;
 
 /// Which energy density.
@@ -94,6 +97,40 @@ impl MaterialModel {
             Self::StableNeoHookean => stable_neo_hookean::first_piola_derivative(f, parameters),
             Self::FixedCorotated => fixed_corotated::first_piola_derivative(f, parameters),
         }
+    }
+
+    /// The closed-form eigensystem of $\partial^2\Psi/\partial F^2$ at signed singular values
+    /// `sigma` ([`eigensystem`]).
+    pub fn stretch_hessian(self, sigma: &Vector3<f64>, parameters: &Lame<f64>) -> StretchHessian {
+        match self {
+            Self::NeoHookean => neo_hookean::stretch_hessian(sigma, parameters),
+            Self::StableNeoHookean => stable_neo_hookean::stretch_hessian(sigma, parameters),
+            Self::FixedCorotated => fixed_corotated::stretch_hessian(sigma, parameters),
+        }
+    }
+
+    /// [`Self::first_piola_derivative`] (symmetrised) projected onto the positive
+    /// semi-definite cone by `method`, in closed form from its eigensystem
+    /// ([`eigensystem::project_stress_derivative`]): equal to
+    /// [`project_to_psd`](crate::linalg::project_to_psd) of it, to rounding.
+    pub fn projected_stress_derivative(
+        self,
+        f: &Matrix3<f64>,
+        parameters: &Lame<f64>,
+        method: PSDProjectionMethod,
+    ) -> SMatrix<f64, 9, 9> {
+        let dp = self.first_piola_derivative(f, parameters);
+        let mut dp = (dp + dp.transpose()) * 0.5;
+        if method != PSDProjectionMethod::None {
+            let svd = eigensystem::signed_svd(f);
+            eigensystem::project_stress_derivative(
+                &mut dp,
+                &svd,
+                &self.stretch_hessian(&svd.sigma, parameters),
+                method,
+            );
+        }
+        dp
     }
 
     /// $(\Psi_\mu, \Psi_\lambda) = (\partial\Psi/\partial\mu, \partial\Psi/\partial\lambda)$,

@@ -6,9 +6,10 @@
 //! the stress NaN (use the stable Neo-Hookean or fixed corotated model where elements may
 //! invert). Linear in the parameters: $\Psi = \mu \Psi_\mu + \lambda \Psi_\lambda$.
 
-use nalgebra::{Matrix3, SMatrix};
+use nalgebra::{Matrix3, SMatrix, Vector3};
 
 use super::Lame;
+use super::eigensystem::StretchHessian;
 use super::invariants::{cofactor, determinant, determinant_hessian, squared_norm, vec9};
 use crate::scalar::{Scalar, re};
 
@@ -51,4 +52,21 @@ pub fn first_piola_parameter_derivative(f: &Matrix3<f64>) -> [Matrix3<f64>; 2] {
     let (g, j) = (cofactor(f), f.determinant());
     let f_inv_t = g / j;
     [f - f_inv_t, f_inv_t * j.ln()]
+}
+
+/// The eigensystem of $\partial^2\Psi/\partial F^2$ at signed singular values $\sigma$
+/// ([`super::eigensystem`]): with $\hat\Psi_i = \mu\sigma_i + c/\sigma_i$, $c = \lambda\ln J
+/// - \mu$, the flip of the pair $(i, j)$ is $\mu - c/(\sigma_i\sigma_j)$, the twist $\mu +
+/// c/(\sigma_i\sigma_j)$, and $\partial^2\hat\Psi/\partial\sigma^2$ has diagonal $\mu +
+/// (\lambda - c)/\sigma_i^2$ and off-diagonal $\lambda/(\sigma_i\sigma_j)$.
+pub fn stretch_hessian(sigma: &Vector3<f64>, p: &Lame<f64>) -> StretchHessian {
+    let c = p.lambda * (sigma[0] * sigma[1] * sigma[2]).ln() - p.mu;
+    let pair = |k: usize| sigma[(k + 1) % 3] * sigma[(k + 2) % 3];
+    StretchHessian {
+        scaling: Matrix3::from_fn(|i, j| {
+            if i == j { p.mu + (p.lambda - c) / (sigma[i] * sigma[i]) } else { p.lambda / (sigma[i] * sigma[j]) }
+        }),
+        flip: std::array::from_fn(|k| p.mu - c / pair(k)),
+        twist: std::array::from_fn(|k| p.mu + c / pair(k)),
+    }
 }

@@ -16,9 +16,10 @@
 //! $\lambda = \lambda_L + \frac56 \mu_L$, so that it linearises to linear elasticity with
 //! $(\mu_L, \lambda_L)$.
 
-use nalgebra::{Matrix3, SMatrix};
+use nalgebra::{Matrix3, SMatrix, Vector3};
 
 use super::Lame;
+use super::eigensystem::StretchHessian;
 use super::invariants::{cofactor, determinant, determinant_hessian, squared_norm, vec9};
 use crate::scalar::Scalar;
 
@@ -61,4 +62,30 @@ pub fn parameter_gradient(f: &Matrix3<f64>) -> [f64; 2] {
 pub fn first_piola_parameter_derivative(f: &Matrix3<f64>) -> [Matrix3<f64>; 2] {
     let (i_c, j, g) = (f.norm_squared(), f.determinant(), cofactor(f));
     [f * (1.0 - 1.0 / (i_c + 1.0)) - g * 0.75, g * (j - 1.0)]
+}
+
+/// The eigensystem of $\partial^2\Psi/\partial F^2$ at signed singular values $\sigma$
+/// ([`super::eigensystem`]): with $a = \mu(1 - \frac{1}{I_C + 1})$ and $c = \lambda(J - 1) -
+/// \frac{3\mu}{4}$, $\hat\Psi_i = a\sigma_i + c\,\sigma_j\sigma_k$, so the flip of the pair
+/// $(i, j)$ opposite $k$ is $a - c\sigma_k$ and the twist $a + c\sigma_k$;
+/// $\partial^2\hat\Psi/\partial\sigma_i^2 = a + \frac{2\mu\sigma_i^2}{(I_C + 1)^2} +
+/// \lambda(\sigma_j\sigma_k)^2$ and $\partial^2\hat\Psi/\partial\sigma_i\partial\sigma_j =
+/// \frac{2\mu\sigma_i\sigma_j}{(I_C + 1)^2} + (\lambda J + c)\sigma_k$.
+pub fn stretch_hessian(sigma: &Vector3<f64>, p: &Lame<f64>) -> StretchHessian {
+    let (i_c, j) = (sigma.norm_squared(), sigma[0] * sigma[1] * sigma[2]);
+    let a = p.mu * (1.0 - 1.0 / (i_c + 1.0));
+    let c = p.lambda * (j - 1.0) - 0.75 * p.mu;
+    let b = 2.0 * p.mu / ((i_c + 1.0) * (i_c + 1.0));
+    StretchHessian {
+        scaling: Matrix3::from_fn(|r, s| {
+            if r == s {
+                let pair = sigma[(r + 1) % 3] * sigma[(r + 2) % 3];
+                a + b * sigma[r] * sigma[r] + p.lambda * pair * pair
+            } else {
+                b * sigma[r] * sigma[s] + (p.lambda * j + c) * sigma[3 - r - s]
+            }
+        }),
+        flip: std::array::from_fn(|k| a - c * sigma[k]),
+        twist: std::array::from_fn(|k| a + c * sigma[k]),
+    }
 }
