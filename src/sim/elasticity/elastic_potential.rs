@@ -9,7 +9,7 @@ use crate::collisions::Stencil;
 use crate::error::{Error, Result};
 use crate::linalg::PSDProjectionMethod;
 use crate::potentials::assembly::{HessianAssembly, add_local_gradients};
-use crate::scalar::{Derivatives, Handwritten, autodiff_gradient, autodiff_hessian};
+use crate::scalar::{Derivatives, Handwritten, autodiff_gradient};
 use crate::sim::TetMesh;
 use crate::sim::material::{ElementEnergy, Lame, Material, MaterialModel};
 
