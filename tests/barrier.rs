@@ -176,8 +176,10 @@ fn value_and_first_derivative_equal_the_separate_calls() {
         for d in [-1e-3, 0.0, 1e-12, 1e-9, 3e-5, 7e-4, 1e-3, 1.5e-3, DHAT * 0.999_999, DHAT, 3e-3, f64::NAN] {
             let (value, first) = b.value_and_first_derivative(d, DHAT);
             let expected = (b.value(d, DHAT), b.first_derivative(d, DHAT));
-            assert_eq!(value.to_bits(), expected.0.to_bits(), "value at d = {d}");
-            assert_eq!(first.to_bits(), expected.1.to_bits(), "first derivative at d = {d}");
+            // Bit for bit, except that a NaN's sign bit depends on how the optimiser folded it.
+            let same = |a: f64, b: f64| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
+            assert!(same(value, expected.0), "value at d = {d}: {value} vs {}", expected.0);
+            assert!(same(first, expected.1), "first derivative at d = {d}: {first} vs {}", expected.1);
         }
     }
     check(&ClampedLogBarrier);
