@@ -2,6 +2,10 @@
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
+use rayon::prelude::*;
+
+use super::edge_face_grid::FaceGrid;
+use super::face_plane::{FacePlane, surely_misses};
 use super::{edge_triangle_intersect, segment_segment_intersect};
 use crate::broad_phase::{BoxPairs, BroadPhase, BroadPhaseMethod, edge_boxes, face_boxes, vertex_boxes};
 use crate::error::Result;
@@ -14,7 +18,10 @@ use crate::mesh::CollisionMesh;
 /// as intersecting. Fails when `vertices` does not fit the mesh or is not finite.
 ///
 /// The exact test runs inside the broad phase's pair filter, so no pair list is stored; once
-/// one intersection is found the remaining pairs are refused at the cost of one load.
+/// one intersection is found the remaining pairs are refused at the cost of one load. In 3D
+/// with the default [`BroadPhaseMethod::HashGrid`] the pairs come from a uniform grid of the
+/// faces alone queried edge by edge (cheaper for this one query, and stopping at the
+/// first intersection); every method gives the same answer.
 pub fn has_intersections(mesh: &CollisionMesh, vertices: &[f64], method: BroadPhaseMethod) -> Result<bool> {
     mesh.check_vertices("vertices", vertices)?;
     let (edges, faces) = (mesh.edges(), mesh.faces());
@@ -38,16 +45,30 @@ pub fn has_intersections(mesh: &CollisionMesh, vertices: &[f64], method: BroadPh
         return Ok(found.load(Ordering::Relaxed));
     }
     let point = |v: usize| [vertices[3 * v], vertices[3 * v + 1], vertices[3 * v + 2]];
+    // Most pairs near a face have both endpoints clearly on one side of its plane: that is
+    // decided by the plane's filter, prepared once per face, before the exact test.
+    let planes: Vec<FacePlane> = faces
+        .par_iter()
+        .with_min_len(1024)
+        .map(|&[t0, t1, t2]| FacePlane::new(&point(t0), &point(t1), &point(t2)))
+        .collect();
+    let intersects = |e: usize, f: usize| {
+        let ([a, b], face) = (edges[e], faces[f]);
+        let [t0, t1, t2] = face;
+        !face.contains(&a)
+            && !face.contains(&b)
+            && !surely_misses(&planes[f], &point(a), &point(b))
+            && edge_triangle_intersect(&point(a), &point(b), &point(t0), &point(t1), &point(t2))
+    };
+    if method == BroadPhaseMethod::HashGrid
+        && let Some(grid) = FaceGrid::new(vertices, faces)
+    {
+        return Ok(grid.any_pair(vertices, edges, &intersects));
+    }
     let vertex_boxes = vertex_boxes::<3>(vertices, None, 0.0)?;
     let (edge_boxes, face_boxes) = (edge_boxes(&vertex_boxes, edges)?, face_boxes(&vertex_boxes, faces)?);
     method.overlapping_pairs(BoxPairs::Between(&edge_boxes, &face_boxes), &|e, f| {
-        let ([a, b], face) = (edges[e], faces[f]);
-        let [t0, t1, t2] = face;
-        if !found.load(Ordering::Relaxed)
-            && !face.contains(&a)
-            && !face.contains(&b)
-            && edge_triangle_intersect(&point(a), &point(b), &point(t0), &point(t1), &point(t2))
-        {
+        if !found.load(Ordering::Relaxed) && intersects(e, f) {
             found.store(true, Ordering::Relaxed);
         }
         false

@@ -2,7 +2,9 @@
 //! edge piercing a triangle in 3D), decided with exact orientation predicates so rounding
 //! never hides or invents an intersection.
 
+mod edge_face_grid;
 mod edge_triangle_intersect;
+mod face_plane;
 mod has_intersections;
 mod predicates;
 mod segment_segment_intersect;
