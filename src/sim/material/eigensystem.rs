@@ -100,7 +100,8 @@ pub fn symmetric_eigen3(a: &Matrix3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
     for _ in 0..12 {
         let off = a[(0, 1)].powi(2) + a[(0, 2)].powi(2) + a[(1, 2)].powi(2);
         let diagonal = a[(0, 0)].powi(2) + a[(1, 1)].powi(2) + a[(2, 2)].powi(2);
-        if !(off > f64::EPSILON * f64::EPSILON * 1e-4 * diagonal) {
+        // Off-diagonal entries below the rounding of the diagonal ones: converged.
+        if !(off > f64::EPSILON * f64::EPSILON * diagonal) {
             break;
         }
         for (p, q) in [(0, 1), (0, 2), (1, 2)] {
@@ -182,11 +183,10 @@ pub fn project_stress_derivative(
         }
     }
     let scaling = &stretch.scaling;
-    let nonnegative_diagonal = (0..3).all(|i| scaling[(i, i)] >= 0.0);
-    // Diagonally dominant with a nonnegative diagonal: PSD without an eigen-decomposition.
-    let dominant = nonnegative_diagonal
-        && (0..3).all(|i| scaling[(i, i)] >= (0..3).filter(|&j| j != i).map(|j| scaling[(i, j)].abs()).sum::<f64>());
-    if !dominant {
+    // Positive definite by its leading principal minors: no eigen-decomposition needed.
+    let minor2 = scaling[(0, 0)] * scaling[(1, 1)] - scaling[(0, 1)] * scaling[(1, 0)];
+    let definite = scaling[(0, 0)] > 0.0 && minor2 > 0.0 && scaling.determinant() > 0.0;
+    if !definite {
         let (eigenvalues, w) = symmetric_eigen3(scaling);
         for m in 0..3 {
             if eigenvalues[m] < 0.0 {
