@@ -1058,8 +1058,9 @@ class Material:
         """$\\nabla\\Psi(x)$, flat (3N,) row-major like `x.ravel()`; ValueError naming the element
         when a NeoHookean element is inverted."""
     def hessian(self, mesh: Any, x: Any, project_hessian_to_psd: Any = ...) -> Any:
-        """$\\nabla^2\\Psi(x)$ as a scipy.sparse.csc_matrix (3N x 3N), each element's 12 x 12 Hessian
-        projected by `project_hessian_to_psd` (NONE, CLAMP or ABS) before assembly."""
+        """$\\nabla^2\\Psi(x)$ as a scipy.sparse.csc_matrix (3N x 3N), each element's stress derivative
+        dP/dF projected by `project_hessian_to_psd` (NONE, CLAMP or ABS; in closed form from its
+        eigensystem) before it is mapped to the element's 12 dof and assembled."""
     def parameter_gradient(self, mesh: Any, x: Any) -> Any:
         """$(\\partial\\Psi/\\partial E, \\partial\\Psi/\\partial\\nu)$: two arrays of length 1 (global
         parameters) or one entry per element (J/Pa and J)."""

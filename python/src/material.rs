@@ -397,8 +397,9 @@ impl Material {
         Ok(PyArray1::from_vec(py, g))
     }
 
-    /// $\nabla^2\Psi(x)$ as a scipy.sparse.csc_matrix (3N x 3N), each element's 12 x 12 Hessian
-    /// projected by `project_hessian_to_psd` (NONE, CLAMP or ABS) before assembly.
+    /// $\nabla^2\Psi(x)$ as a scipy.sparse.csc_matrix (3N x 3N), each element's stress derivative
+    /// dP/dF projected by `project_hessian_to_psd` (NONE, CLAMP or ABS; in closed form from its
+    /// eigensystem) before it is mapped to the element's 12 dof and assembled.
     #[pyo3(signature = (mesh, x, project_hessian_to_psd = PSDProjectionMethod::NONE))]
     fn hessian<'py>(
         &self,
