@@ -145,32 +145,27 @@ fn outer(u: &Vector3<f64>, v: &Vector3<f64>) -> SVector<f64, 9> {
 /// U\operatorname{diag}(\sigma)V^T$ (`svd`) in place by `method`, from its eigensystem
 /// `stretch` (module docs): each mode $q$ with eigenvalue $\lambda < 0$ is moved to
 /// $\max(\lambda, 0)$ (clamp) or $|\lambda|$ (abs) by a rank-one update $(\mu - \lambda)\,q
-/// q^T$ ($\lambda = q^T\,dp\,q$), so the other modes keep `dp`'s values exactly. Returns
-/// whether any mode was negative.
+/// q^T$ ($\lambda = q^T\,dp\,q$), so the other modes keep `dp`'s values exactly.
 pub fn project_stress_derivative(
     dp: &mut SMatrix<f64, 9, 9>,
     svd: &SignedSvd,
     stretch: &StretchHessian,
     method: PSDProjectionMethod,
-) -> bool {
-    let shift = |lambda: f64| match method {
-        PSDProjectionMethod::None => 0.0,
-        PSDProjectionMethod::Clamp => -lambda,
-        PSDProjectionMethod::Abs => -2.0 * lambda,
+) {
+    // The multiple of the removed eigenvalue added back: mu - lambda = -lambda or -2 lambda.
+    let shift = match method {
+        PSDProjectionMethod::None => return,
+        PSDProjectionMethod::Clamp => -1.0,
+        PSDProjectionMethod::Abs => -2.0,
     };
-    if method == PSDProjectionMethod::None {
-        return false;
-    }
     let (u, v) = (&svd.u, &svd.v);
     let column = |m: &Matrix3<f64>, k: usize| m.column(k).into_owned();
-    let mut projected = false;
     // The shift uses dp's own value along q (its Rayleigh quotient) rather than the
     // closed-form eigenvalue: the two differ by rounding relative to dp's largest eigenvalue,
     // which would otherwise be left behind along a removed mode.
     let mut update = |q: SVector<f64, 9>| {
         let lambda = (q.transpose() * *dp * q)[0];
-        *dp += q * q.transpose() * shift(lambda);
-        projected = true;
+        *dp += q * q.transpose() * (shift * lambda);
     };
     for k in 0..3 {
         let (i, j) = ((k + 1) % 3, (k + 2) % 3);
@@ -195,5 +190,4 @@ pub fn project_stress_derivative(
             }
         }
     }
-    projected
 }

@@ -84,13 +84,6 @@ impl ElementEnergy {
         self.hessian_of(&project_to_psd(&((a + a.transpose()) * 0.5), method))
     }
 
-    /// $\frac{\partial \operatorname{vec} P}{\partial \operatorname{vec} F}$ at $F(x)$,
-    /// symmetrised (it is in exact arithmetic: the Hessian of $\Psi$).
-    fn stress_derivative(&self, x: &SVector<f64, 12>) -> SMatrix<f64, 9, 9> {
-        let dp = self.model.first_piola_derivative(&self.deformation_gradient(x), &self.parameters);
-        (dp + dp.transpose()) * 0.5
-    }
-
     /// $V B^T A B$ for the symmetric stress derivative $A$ (`dp`).
     fn hessian_of(&self, dp: &SMatrix<f64, 9, 9>) -> SMatrix<f64, 12, 12> {
         let mut h = SMatrix::<f64, 12, 12>::zeros();
@@ -126,7 +119,7 @@ impl ElementEnergy {
 impl Energy<12> for ElementEnergy {
     fn value<D: Scalar>(&self, x: &SVector<D, 12>) -> D {
         let f = deformation_gradient(x, &self.rest_shape_inverse);
-        let p = Lame { mu: D::from(self.parameters.mu), lambda: D::from(self.parameters.lambda) };
+        let p = self.parameters.to_scalar::<D>();
         self.model.energy_density(&f, &p) * self.rest_volume
     }
 }
@@ -137,7 +130,7 @@ impl Handwritten<12> for ElementEnergy {
     }
 
     fn hessian(&self, x: &SVector<f64, 12>) -> SMatrix<f64, 12, 12> {
-        self.hessian_of(&self.stress_derivative(x))
+        self.projected_hessian(x, PSDProjectionMethod::None)
     }
 }
 
@@ -175,7 +168,7 @@ struct Density {
 
 impl Energy<9> for Density {
     fn value<D: Scalar>(&self, f: &SVector<D, 9>) -> D {
-        let p = Lame { mu: D::from(self.parameters.mu), lambda: D::from(self.parameters.lambda) };
+        let p = self.parameters.to_scalar::<D>();
         self.model.energy_density(&Matrix3::from_column_slice(f.as_slice()), &p)
     }
 }

@@ -28,6 +28,11 @@ impl<D: Scalar> Lame<D> {
 }
 
 impl Lame<f64> {
+    /// These parameters as constants of the scalar type `D` (for an energy generic over it).
+    pub fn to_scalar<D: Scalar>(&self) -> Lame<D> {
+        Lame { mu: D::from(self.mu), lambda: D::from(self.lambda) }
+    }
+
     /// $\partial(\mu, \lambda) / \partial(E, \nu)$ of [`Lame::from_youngs_poisson`]: rows
     /// $\mu, \lambda$, columns $E, \nu$, with $\partial\mu/\partial E = \frac{1}{2(1+\nu)}$,
     /// $\partial\mu/\partial\nu = -\frac{E}{2(1+\nu)^2}$,

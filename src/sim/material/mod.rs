@@ -219,7 +219,7 @@ impl Material {
 
     /// $\Psi(F)$ (J/m³ when $E$ is in Pa).
     pub fn energy_density<D: Scalar>(&self, f: &Matrix3<D>) -> D {
-        let p = Lame { mu: D::from(self.parameters.mu), lambda: D::from(self.parameters.lambda) };
+        let p = self.parameters.to_scalar::<D>();
         self.model.energy_density(f, &p)
     }
 
