@@ -231,6 +231,9 @@ def _lbfgsb(evaluate, evaluations, after_iteration, x0, box, max_iterations, tol
     after_iteration(0)
     if stopped():
         return 0, False, "stopped by the callback"
+    if box is not None and np.all(box[0] == box[1]):
+        # The clipped start is the only feasible point (scipy's own answer for this case carries no nit).
+        return 0, True, "all variables are fixed by their bounds"
 
     def scipy_callback(xk):
         key = np.asarray(xk, dtype=float).tobytes()

@@ -66,6 +66,15 @@ def test_bounds_hold_the_solution_at_the_active_bound(method):
     assert all(np.all(x >= lower) and np.all(x <= upper) for x in seen)
 
 
+@pytest.mark.parametrize("method", ["L-BFGS-B", "adam"])
+def test_bounds_that_fix_every_variable_give_the_clipped_start(method):
+    result = minimize(quadratic, [5.0, -5.0, 0.0], method=method, bounds=[(1.0, 1.0), (-2.0, -2.0), (0.5, 0.5)],
+                      max_iterations=5, progress=False)
+    assert np.array_equal(result.x, [1.0, -2.0, 0.5])
+    assert result.fun == quadratic(result.x)[0] and result.nfev >= 1
+    assert result.nit >= 0
+
+
 def test_start_outside_the_bounds_is_clipped():
     points = []
 
