@@ -382,6 +382,28 @@ fn exact_predicates_decide_touching_and_near_degenerate_cases() {
     assert!(!edge_triangle_intersect(&[-1.0, 2.0, 0.0], &[2.0, 2.0, 0.0], &t.0, &t.1, &t.2));
     assert!(edge_triangle_intersect(&[0.0, 0.0, 0.0], &[0.0, 0.0, 1.0], &t.0, &t.1, &t.2));
     assert!(!edge_triangle_intersect(&[0.0, 0.0, 1e-300], &[0.0, 0.0, 1.0], &t.0, &t.1, &t.2));
+    // Degenerate triangles: every point is in their "plane", and no projection of a plane is
+    // one-to-one; they are their edges. A segment (from the lattice soup's scene 42) with an
+    // edge beside it along the axis a projection would drop, one crossing it, one skew to it.
+    let segment = ([3.0, 2.0, 3.0], [4.0, 2.0, 3.0], [4.0, 2.0, 3.0]);
+    assert!(!edge_triangle_intersect(&[4.0, 2.0, 1.0], &[4.0, 1.0, 1.0], &segment.0, &segment.1, &segment.2));
+    assert!(!edge_triangle_intersect(&[4.0, 2.0, 1.0], &[4.0, 2.0, 2.0], &segment.0, &segment.1, &segment.2));
+    assert!(edge_triangle_intersect(&[3.5, 1.0, 3.0], &[3.5, 3.0, 3.0], &segment.0, &segment.1, &segment.2));
+    assert!(edge_triangle_intersect(&[4.0, 2.0, 1.0], &[4.0, 2.0, 5.0], &segment.0, &segment.1, &segment.2));
+    assert!(!edge_triangle_intersect(&[3.5, 1.0, 3.5], &[3.5, 3.0, 3.5], &segment.0, &segment.1, &segment.2));
+    // Collinear overlap, touching at an end, and the same line apart.
+    let collinear = ([0.0, 0.0, 0.0], [2.0, 2.0, 2.0], [1.0, 1.0, 1.0]);
+    assert!(edge_triangle_intersect(&[1.5, 1.5, 1.5], &[3.0, 3.0, 3.0], &collinear.0, &collinear.1, &collinear.2));
+    assert!(edge_triangle_intersect(&[2.0, 2.0, 2.0], &[3.0, 3.0, 3.0], &collinear.0, &collinear.1, &collinear.2));
+    assert!(!edge_triangle_intersect(&[2.5, 2.5, 2.5], &[3.0, 3.0, 3.0], &collinear.0, &collinear.1, &collinear.2));
+    // A triangle shrunk to a point: on the segment or not.
+    let point = ([1.0, 1.0, 1.0], [1.0, 1.0, 1.0], [1.0, 1.0, 1.0]);
+    assert!(edge_triangle_intersect(&[0.0, 0.0, 0.0], &[2.0, 2.0, 2.0], &point.0, &point.1, &point.2));
+    assert!(!edge_triangle_intersect(&[0.0, 0.0, 0.0], &[2.0, 2.0, 2.1], &point.0, &point.1, &point.2));
+    // A needle triangle, non-degenerate, with an edge in its plane through it.
+    let needle = ([0.0, 0.0, 0.0], [1.0, 1.0, 1.0], [1.0, 1.0, 1.0 + 1e-12]);
+    assert!(edge_triangle_intersect(&[0.9, 0.9, 0.0], &[0.9, 0.9, 2.0], &needle.0, &needle.1, &needle.2));
+    assert!(!edge_triangle_intersect(&[0.9, 0.9, 1.5], &[0.9, 0.9, 2.0], &needle.0, &needle.1, &needle.2));
 }
 
 /// Every edge against every face it shares no vertex with, by the exact test alone.
@@ -420,14 +442,9 @@ fn has_intersections_of_every_method_equals_brute_force_on_random_soups() {
             faces.push([3 * t, 3 * t + 1, 3 * t + 2]);
         }
         let mesh = mesh_3d(&vertices, &faces);
-        // On the lattice scenes the general broad-phase path and this loop disagree on some
-        // degenerate scene (found at scene 42, also without the plane filter: open, to
-        // investigate); there the methods are held to BruteForce's answer.
-        let expected = if lattice {
-            has_intersections(&mesh, &vertices, BroadPhaseMethod::BruteForce).unwrap()
-        } else {
-            brute_force_has_intersections(&vertices, &faces)
-        };
+        // The lattice scenes hold degenerate triangles (collinear or repeated corners): scenes
+        // 42 and 57 have an edge near one that misses it.
+        let expected = brute_force_has_intersections(&vertices, &faces);
         for method in BroadPhaseMethod::ALL {
             assert_eq!(has_intersections(&mesh, &vertices, method).unwrap(), expected, "scene {scene}, {method:?}");
         }

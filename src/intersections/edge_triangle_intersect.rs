@@ -24,31 +24,66 @@ pub fn edge_triangle_intersect(e0: &[f64; 3], e1: &[f64; 3], t0: &[f64; 3], t1: 
     !(signs.contains(&Ordering::Greater) && signs.contains(&Ordering::Less))
 }
 
-/// The segment and triangle lying in one plane: projected on the two axes other than the
-/// normal's largest component (a projection that is one-to-one on the plane).
+/// The segment and triangle lying in one plane: projected on a coordinate plane in which
+/// the triangle keeps a nonzero (exact) area, a projection that is one-to-one on the
+/// triangle's plane. The axis dropped is tried in the order of the floating-point normal's
+/// components, largest first; only the exact orientation decides. A triangle with no such
+/// projection is degenerate (its corners collinear or equal): it is the union of its edges,
+/// tested against the segment in space.
 fn coplanar_intersect(e0: &[f64; 3], e1: &[f64; 3], t0: &[f64; 3], t1: &[f64; 3], t2: &[f64; 3]) -> bool {
     let u: [f64; 3] = std::array::from_fn(|k| t1[k] - t0[k]);
     let v: [f64; 3] = std::array::from_fn(|k| t2[k] - t0[k]);
     let normal = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
-    let drop = (0..3).max_by(|&i, &j| normal[i].abs().total_cmp(&normal[j].abs())).unwrap_or(2);
-    let project = |p: &[f64; 3]| -> [f64; 2] {
-        let mut kept = [0.0; 2];
-        let mut n = 0;
-        for (k, &x) in p.iter().enumerate() {
-            if k != drop {
-                kept[n] = x;
-                n += 1;
-            }
+    let mut axes = [0, 1, 2];
+    axes.sort_by(|&i, &j| normal[j].abs().total_cmp(&normal[i].abs()));
+    for drop in axes {
+        let (a, b) = (project(e0, drop), project(e1, drop));
+        let t = [project(t0, drop), project(t1, drop), project(t2, drop)];
+        if orient2d(&t[0], &t[1], &t[2]) == Ordering::Equal {
+            continue;
         }
-        kept
-    };
-    let (a, b) = (project(e0), project(e1));
-    let t = [project(t0), project(t1), project(t2)];
-    let inside = |p: &[f64; 2]| {
-        let signs = [orient2d(&t[0], &t[1], p), orient2d(&t[1], &t[2], p), orient2d(&t[2], &t[0], p)];
-        !(signs.contains(&Ordering::Greater) && signs.contains(&Ordering::Less))
-    };
-    let triangle_is_flat = orient2d(&t[0], &t[1], &t[2]) == Ordering::Equal;
-    (!triangle_is_flat && (inside(&a) || inside(&b)))
-        || (0..3).any(|k| segment_segment_intersect(&a, &b, &t[k], &t[(k + 1) % 3]))
+        let inside = |p: &[f64; 2]| {
+            let signs = [orient2d(&t[0], &t[1], p), orient2d(&t[1], &t[2], p), orient2d(&t[2], &t[0], p)];
+            !(signs.contains(&Ordering::Greater) && signs.contains(&Ordering::Less))
+        };
+        return inside(&a) || inside(&b) || (0..3).any(|k| segment_segment_intersect(&a, &b, &t[k], &t[(k + 1) % 3]));
+    }
+    let t = [t0, t1, t2];
+    (0..3).any(|k| segments_intersect(e0, e1, t[k], t[(k + 1) % 3]))
+}
+
+/// `p` without its coordinate `drop`.
+fn project(p: &[f64; 3], drop: usize) -> [f64; 2] {
+    match drop {
+        0 => [p[1], p[2]],
+        1 => [p[0], p[2]],
+        _ => [p[0], p[1]],
+    }
+}
+
+/// Whether the closed segments `(a0, a1)` and `(b0, b1)` in space share a point, decided
+/// exactly: they must be coplanar, and then meet in a coordinate projection that is
+/// one-to-one on the points' affine hull. A projection is one-to-one there exactly when it
+/// keeps the hull's dimension, and one always does (a plane's normal and a line's direction
+/// each have a nonzero component to keep), so the projection of largest dimension is one.
+fn segments_intersect(a0: &[f64; 3], a1: &[f64; 3], b0: &[f64; 3], b1: &[f64; 3]) -> bool {
+    if orient3d(a0, a1, b0, b1) != Ordering::Equal {
+        return false;
+    }
+    let flat = |drop: usize| [a0, a1, b0, b1].map(|p| project(p, drop));
+    let drop = (0..3).max_by_key(|&drop| affine_dimension(&flat(drop))).unwrap_or(2);
+    let [p0, p1, q0, q1] = flat(drop);
+    segment_segment_intersect(&p0, &p1, &q0, &q1)
+}
+
+/// The dimension (0, 1 or 2) of the affine hull of four points in the plane, exactly.
+fn affine_dimension(points: &[[f64; 2]; 4]) -> usize {
+    let triples = [[0, 1, 2], [0, 1, 3], [0, 2, 3], [1, 2, 3]];
+    if triples.iter().any(|&[i, j, k]| orient2d(&points[i], &points[j], &points[k]) != Ordering::Equal) {
+        2
+    } else if points.iter().any(|p| p != &points[0]) {
+        1
+    } else {
+        0
+    }
 }
