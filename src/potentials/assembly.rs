@@ -312,6 +312,43 @@ pub struct HessianAssembly {
 /// the buffer of local matrices.
 const CHUNK: usize = 4096;
 
+/// Fewer local Hessians than this are scattered on the calling thread.
+const PARALLEL_SCATTER_FROM: usize = 256;
+
+/// Calls `scatter(lo, part)` on disjoint parts of the `values` of `pattern`, in parallel
+/// when there are `work` local Hessians or more: each part is the values of a range of
+/// vertex columns, starting at value index `lo`, and about the same size. The caller adds
+/// into `part` only the columns it holds, so every entry still receives its terms in the
+/// order of the stencils, on one thread: the sum is the same, to the bit, whatever the
+/// number of threads.
+fn for_each_column_range(
+    values: &mut [f64],
+    pattern: &HessianPattern,
+    work: usize,
+    scatter: impl Fn(usize, &mut [f64]) + Sync,
+) {
+    let parts = if work < PARALLEL_SCATTER_FROM { 1 } else { rayon::current_num_threads() };
+    if parts <= 1 {
+        scatter(0, values);
+        return;
+    }
+    let d2 = pattern.dim * pattern.dim;
+    let total = values.len();
+    let mut pieces = Vec::with_capacity(parts);
+    let (mut rest, mut lo) = (values, 0);
+    for p in 1..parts {
+        // The first vertex column starting at or after the p-th fraction of the values.
+        let target = p * total / parts;
+        let b = pattern.column_starts.partition_point(|&start| start * d2 < target);
+        let cut = pattern.column_starts.get(b).map_or(total, |&start| start * d2).max(lo);
+        let (head, tail) = rest.split_at_mut(cut - lo);
+        pieces.push((lo, head));
+        (rest, lo) = (tail, cut);
+    }
+    pieces.push((lo, rest));
+    pieces.into_par_iter().for_each(|(lo, part)| scatter(lo, part));
+}
+
 impl HessianAssembly {
     /// The zero matrix on `pattern`.
     pub fn new(pattern: HessianPattern) -> Self {
@@ -371,9 +408,27 @@ impl HessianAssembly {
                     }
                 })
                 .collect_into_vec(&mut hessians);
-            for (s, hessian) in chunk.iter().zip(&hessians) {
-                self.scatter(s.vertex_ids(), hessian);
-            }
+            let pattern = &self.pattern;
+            let d2 = dim * dim;
+            for_each_column_range(&mut self.values, pattern, chunk.len(), |lo, part| {
+                for (s, hessian) in chunk.iter().zip(&hessians) {
+                    let ids = s.vertex_ids();
+                    for (kb, &b) in ids.iter().enumerate() {
+                        let start = d2 * pattern.column_starts[b];
+                        if start < lo || start >= lo + part.len() {
+                            continue;
+                        }
+                        for (ka, &a) in ids.iter().enumerate() {
+                            let (first, stride) = pattern.block(a, b);
+                            for c in 0..dim {
+                                let local = &hessian.as_slice()[(kb * dim + c) * N + ka * dim..][..dim];
+                                let global = &mut part[first + c * stride - lo..][..dim];
+                                global.iter_mut().zip(local).for_each(|(g, l)| *g += l);
+                            }
+                        }
+                    }
+                }
+            });
         }
     }
 
@@ -402,38 +457,26 @@ impl HessianAssembly {
                 .with_min_len(64)
                 .map(&local)
                 .collect_into_vec(&mut hessians);
-            for (stencil, hessian) in chunk.iter().zip(&hessians) {
-                for kb in 0..K {
-                    let stride = stencil.stride[kb];
-                    for c in 0..dim {
-                        let column = &hessian.as_slice()[(kb * dim + c) * N..][..N];
-                        for ka in 0..K {
-                            let global = &mut self.values[stencil.first[kb][ka] + c * stride..][..dim];
-                            for (g, l) in global.iter_mut().zip(&column[ka * dim..][..dim]) {
-                                *g += l;
+            for_each_column_range(&mut self.values, &self.pattern, chunk.len(), |lo, part| {
+                for (stencil, hessian) in chunk.iter().zip(&hessians) {
+                    for kb in 0..K {
+                        // All of vertex kb's blocks lie in its columns: in this part or not.
+                        if stencil.first[kb][0] < lo || stencil.first[kb][0] >= lo + part.len() {
+                            continue;
+                        }
+                        let stride = stencil.stride[kb];
+                        for c in 0..dim {
+                            let column = &hessian.as_slice()[(kb * dim + c) * N..][..N];
+                            for ka in 0..K {
+                                let global = &mut part[stencil.first[kb][ka] + c * stride - lo..][..dim];
+                                global.iter_mut().zip(&column[ka * dim..][..dim]).for_each(|(g, l)| *g += l);
                             }
                         }
                     }
                 }
-            }
+            });
         }
         Ok(())
-    }
-
-    fn scatter<const N: usize>(&mut self, ids: &[usize], hessian: &SMatrix<f64, N, N>) {
-        let dim = self.pattern.dim;
-        for (kb, &b) in ids.iter().enumerate() {
-            for (ka, &a) in ids.iter().enumerate() {
-                let (first, stride) = self.pattern.block(a, b);
-                for c in 0..dim {
-                    let local = &hessian.as_slice()[(kb * dim + c) * N + ka * dim..][..dim];
-                    let global = &mut self.values[first + c * stride..][..dim];
-                    for (g, l) in global.iter_mut().zip(local) {
-                        *g += l;
-                    }
-                }
-            }
-        }
     }
 
     /// The assembled `ndof x ndof` matrix.
