@@ -2,6 +2,7 @@
 
 use std::cmp::Ordering;
 
+use super::predicates::orient3d_filtered;
 use super::{orient2d, orient3d, segment_segment_intersect};
 
 /// Whether the closed segment `(e0, e1)` and the closed triangle `(t0, t1, t2)` share at
@@ -10,10 +11,23 @@ use super::{orient2d, orient3d, segment_segment_intersect};
 /// The endpoints' sides of the triangle's plane (exact `orient3d`) rule out a segment on one
 /// side; a segment crossing or touching the plane meets the triangle exactly when the three
 /// orientations of its line against the triangle's edges agree in sign; a segment in the
-/// plane is tested in the projection that drops the axis of the normal's largest component.
+/// plane is tested in a projection that is one-to-one on the plane.
+///
+/// Where the sides are not clear in floating point (the segment in or near the plane), the
+/// exact sides cost far more than a test of the projection on the plane of the normal's
+/// largest components: disjoint projections are disjoint sets, so that test settles most
+/// such pairs first (the coplanar neighbours of a flat surface among them).
 pub fn edge_triangle_intersect(e0: &[f64; 3], e1: &[f64; 3], t0: &[f64; 3], t1: &[f64; 3], t2: &[f64; 3]) -> bool {
-    let s0 = orient3d(t0, t1, t2, e0);
-    let s1 = orient3d(t0, t1, t2, e1);
+    let filtered = [orient3d_filtered(t0, t1, t2, e0), orient3d_filtered(t0, t1, t2, e1)];
+    if let [Some(s0), Some(s1)] = filtered {
+        if s0 == s1 {
+            return false;
+        }
+    } else if projections_disjoint(e0, e1, t0, t1, t2) {
+        return false;
+    }
+    let s0 = filtered[0].unwrap_or_else(|| orient3d(t0, t1, t2, e0));
+    let s1 = filtered[1].unwrap_or_else(|| orient3d(t0, t1, t2, e1));
     if s0 == s1 && s0 != Ordering::Equal {
         return false;
     }
@@ -42,14 +56,36 @@ fn coplanar_intersect(e0: &[f64; 3], e1: &[f64; 3], t0: &[f64; 3], t1: &[f64; 3]
         if orient2d(&t[0], &t[1], &t[2]) == Ordering::Equal {
             continue;
         }
-        let inside = |p: &[f64; 2]| {
-            let signs = [orient2d(&t[0], &t[1], p), orient2d(&t[1], &t[2], p), orient2d(&t[2], &t[0], p)];
-            !(signs.contains(&Ordering::Greater) && signs.contains(&Ordering::Less))
-        };
-        return inside(&a) || inside(&b) || (0..3).any(|k| segment_segment_intersect(&a, &b, &t[k], &t[(k + 1) % 3]));
+        return inside_triangle(&t, &a)
+            || inside_triangle(&t, &b)
+            || (0..3).any(|k| segment_segment_intersect(&a, &b, &t[k], &t[(k + 1) % 3]));
     }
     let t = [t0, t1, t2];
     (0..3).any(|k| segments_intersect(e0, e1, t[k], t[(k + 1) % 3]))
+}
+
+/// Whether the segment and the triangle are surely apart: their projections, dropping the
+/// axis of the floating-point normal's largest component, share no point (exactly). False
+/// when they do, or when the projected triangle has no area.
+fn projections_disjoint(e0: &[f64; 3], e1: &[f64; 3], t0: &[f64; 3], t1: &[f64; 3], t2: &[f64; 3]) -> bool {
+    let u: [f64; 3] = std::array::from_fn(|k| t1[k] - t0[k]);
+    let v: [f64; 3] = std::array::from_fn(|k| t2[k] - t0[k]);
+    let normal = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
+    let drop = (0..3).max_by(|&i, &j| normal[i].abs().total_cmp(&normal[j].abs())).unwrap_or(2);
+    let t = [project(t0, drop), project(t1, drop), project(t2, drop)];
+    if orient2d(&t[0], &t[1], &t[2]) == Ordering::Equal {
+        return false;
+    }
+    let (a, b) = (project(e0, drop), project(e1, drop));
+    !(inside_triangle(&t, &a)
+        || inside_triangle(&t, &b)
+        || (0..3).any(|k| segment_segment_intersect(&a, &b, &t[k], &t[(k + 1) % 3])))
+}
+
+/// Whether `p` lies in the closed triangle `t` of nonzero area (exact orientations).
+fn inside_triangle(t: &[[f64; 2]; 3], p: &[f64; 2]) -> bool {
+    let signs = [orient2d(&t[0], &t[1], p), orient2d(&t[1], &t[2], p), orient2d(&t[2], &t[0], p)];
+    !(signs.contains(&Ordering::Greater) && signs.contains(&Ordering::Less))
 }
 
 /// `p` without its coordinate `drop`.

@@ -30,7 +30,8 @@ fn two_product(a: f64, b: f64) -> (f64, f64) {
 /// largest nonzero component).
 fn exact_sum_sign(terms: &[f64]) -> Ordering {
     let mut expansion: Vec<f64> = Vec::with_capacity(terms.len());
-    for &term in terms {
+    // Zero terms (the rounding errors of exact differences and products, often) add nothing.
+    for &term in terms.iter().filter(|&&term| term != 0.0) {
         let mut q = term;
         for component in expansion.iter_mut() {
             let (s, e) = two_sum(q, *component);
@@ -99,6 +100,13 @@ pub fn orient2d(a: &[f64; 2], b: &[f64; 2], c: &[f64; 2]) -> Ordering {
 /// coplanar; otherwise the sign tells on which side of the plane of `a, b, c` the point `d`
 /// lies (`Greater` on the side of $(b - a) \times (c - a)$).
 pub fn orient3d(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 3]) -> Ordering {
+    orient3d_filtered(a, b, c, d).unwrap_or_else(|| orient3d_exact(a, b, c, d))
+}
+
+/// [`orient3d`] by its floating-point filter alone: the sign when the rounded determinant
+/// is beyond its error bound (never `Equal`), `None` when only exact arithmetic can tell.
+#[inline]
+pub(crate) fn orient3d_filtered(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 3]) -> Option<Ordering> {
     let u: [f64; 3] = std::array::from_fn(|k| b[k] - a[k]);
     let v: [f64; 3] = std::array::from_fn(|k| c[k] - a[k]);
     let w: [f64; 3] = std::array::from_fn(|k| d[k] - a[k]);
@@ -109,9 +117,11 @@ pub fn orient3d(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 3]) -> Order
         + u[2].abs() * ((v[0] * w[1]).abs() + (v[1] * w[0]).abs());
     // Shewchuk's bound for this evaluation is (7 + 56 eps) eps * permanent; 4x safer.
     let bound = 3.2e-15 * permanent;
-    if det.abs() > bound {
-        return det.partial_cmp(&0.0).unwrap_or(Ordering::Equal);
-    }
+    if det.abs() > bound { det.partial_cmp(&0.0) } else { None }
+}
+
+/// [`orient3d`] in exact arithmetic.
+fn orient3d_exact(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 3]) -> Ordering {
     let u: [[f64; 2]; 3] = std::array::from_fn(|k| difference(b[k], a[k]));
     let v: [[f64; 2]; 3] = std::array::from_fn(|k| difference(c[k], a[k]));
     let w: [[f64; 2]; 3] = std::array::from_fn(|k| difference(d[k], a[k]));
