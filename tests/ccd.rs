@@ -466,3 +466,80 @@ fn bad_input_is_an_error() {
         assert!(matches!(call(&x, &options), Err(Error::OutOfRange { .. })), "{options:?}");
     }
 }
+
+// ---------------------------------------------------------------------------------------
+// TightInclusionCcd's filters in front of the root finder.
+
+/// The strategy of `TightInclusionCcd` (see its documentation) run directly on the root
+/// finder, without the separation filters the method applies first.
+fn reference_strategy(kind: &str, x: &[Vector3<f64>; 8], min_distance: f64, tmax: f64) -> Option<f64> {
+    let ccd = TightInclusionCcd::default();
+    let d0 = distance_at(kind, x, 0.0).sqrt();
+    if d0 <= min_distance {
+        return Some(0.0);
+    }
+    if x[..4] == x[4..] || tmax == 0.0 {
+        return None;
+    }
+    let s = ccd.conservative_rescaling;
+    let tolerance = ccd.tolerance.min(0.5 * d0);
+    let added = ((1.0 - s) * (d0 - min_distance)).min(1e-4);
+    let run = |min_distance, tolerance| {
+        run_query(kind, x, &CcdOptions { min_distance, tmax, tolerance, max_iterations: ccd.max_iterations })
+    };
+    match run(min_distance + added, tolerance) {
+        Some(t) if t < TightInclusionCcd::SMALL_TOI => {
+            let mut tolerance = tolerance;
+            let mut toi = run(min_distance, tolerance);
+            for _ in 0..4 {
+                if toi != Some(0.0) {
+                    break;
+                }
+                tolerance *= 0.1;
+                toi = run(min_distance, tolerance);
+            }
+            toi.map(|t| t * s)
+        }
+        other => other,
+    }
+}
+
+#[test]
+fn tight_inclusion_filters_change_no_result() {
+    // Small primitives near each other, far from the origin, moving together with a small
+    // relative motion: distances and approaches around the filters' thresholds (the added
+    // separation 1e-4 and min_distance), at three coordinate scales.
+    let mut rng = Rng(0x2545_F491_4F6C_DD1D);
+    let ccd = TightInclusionCcd::default();
+    let (mut filtered_kind, mut hits) = (0, 0);
+    for kind in ["edge-edge", "vertex-face"] {
+        for trial in 0..1200 {
+            let scale = [1e-3, 1.0, 1e3][trial % 3];
+            let size = [3e-4, 1e-3, 1e-2][(trial / 3) % 3] * scale;
+            let relative = [0.0, 1e-4, 2e-3][(trial / 9) % 3] * scale;
+            let min_distance = [0.0, 1e-4 * scale][(trial / 27) % 2];
+            let tmax = [1.0, 0.5][(trial / 54) % 2];
+            let offset = rng.point() * scale;
+            let common = rng.point() * (0.1 * scale);
+            let mut x: [Vector3<f64>; 8] = [Vector3::zeros(); 8];
+            for i in 0..4 {
+                x[i] = offset + rng.point() * size;
+                x[i + 4] = x[i] + common + rng.point() * relative;
+            }
+            let [a, b, c, d, e, f, g, h] = &x;
+            let ours = match kind {
+                "edge-edge" => ccd.edge_edge_ccd(a, b, c, d, e, f, g, h, min_distance, tmax),
+                _ => ccd.point_triangle_ccd(a, b, c, d, e, f, g, h, min_distance, tmax),
+            }
+            .unwrap();
+            let reference = reference_strategy(kind, &x, min_distance, tmax);
+            assert_eq!(ours, reference, "{kind} trial {trial}: {x:?}, min_distance {min_distance}, tmax {tmax}");
+            if reference.is_some() {
+                hits += 1;
+            } else {
+                filtered_kind += 1;
+            }
+        }
+    }
+    assert!(hits > 100 && filtered_kind > 100, "{hits} hits, {filtered_kind} misses");
+}

@@ -8,7 +8,7 @@ use crate::error::Result;
 
 /// $F(t, u, v) = e_{a0}(t) - e_{b0}(t) + u\,(e_{a1}(t) - e_{a0}(t)) - v\,(e_{b1}(t) - e_{b0}(t))$,
 /// $(u, v) \in [0, 1]^2$.
-struct EdgeEdge;
+pub(crate) struct EdgeEdge;
 
 impl CollisionFunction<3> for EdgeEdge {
     const PARAMETERS: usize = 2;

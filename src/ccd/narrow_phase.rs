@@ -2,13 +2,16 @@
 
 use nalgebra::{SVector, Vector3};
 
-use super::ccd_options::CcdOptions;
-use super::{edge_edge_ccd, point_edge_ccd, point_point_ccd, point_triangle_ccd};
+use super::edge_edge_ccd::EdgeEdge;
+use super::point_edge_ccd::PointEdge;
+use super::point_point_ccd::PointPoint;
+use super::point_triangle_ccd::PointTriangle;
+use super::tight_inclusion::{CollisionFunction, Settings, time_of_impact};
 use crate::distance::{
     EdgeEdgeDistanceType, PointEdgeDistanceType, PointTriangleDistanceType, edge_edge_distance, point_edge_distance,
     point_point_distance, point_triangle_distance,
 };
-use crate::error::{Error, Result, check_positive};
+use crate::error::{Error, Result, all_finite, check_positive};
 
 /// A continuous collision detection method for the four primitive pairs, along linear
 /// trajectories from their `_t0` to their `_t1` positions over `t in [0, tmax]`.
@@ -129,46 +132,231 @@ impl TightInclusionCcd {
         Self { tolerance, max_iterations, conservative_rescaling }
     }
 
-    /// The strategy above around `run(options)`, one root-finder call.
-    fn strategy(
+    /// One query: checks, the two separation filters, then the strategy above around the
+    /// root finder of `F`.
+    ///
+    /// `points` are the stencil's vertices at t0 then the same at t1, in the order of `F`'s
+    /// slots; the first `first` of each time belong to one primitive, the rest to the other.
+    /// `squared_distance` is the squared distance of the primitives at t0, and `thin` says
+    /// whether the stencil is too close to degenerate for that distance's rounding bound (see
+    /// [`Separation::distance_allowance`]).
+    #[allow(clippy::too_many_arguments)]
+    fn query<F: CollisionFunction<DIM>, const DIM: usize>(
         &self,
-        squared_initial_distance: f64,
-        no_motion: bool,
+        names: &[&str],
+        points: &[&SVector<f64, DIM>],
+        first: usize,
+        squared_distance: impl FnOnce() -> f64,
+        thin: impl FnOnce() -> bool,
         min_distance: f64,
         tmax: f64,
-        run: impl Fn(&CcdOptions) -> Result<Option<f64>>,
     ) -> Result<Option<f64>> {
+        let count = points.len() / 2;
+        let (mut x_t0, mut x_t1) = ([[0.0; DIM]; 4], [[0.0; DIM]; 4]);
+        for j in 0..count {
+            for k in 0..DIM {
+                x_t0[j][k] = points[j][k];
+                x_t1[j][k] = points[count + j][k];
+            }
+        }
+        // One vectorised test of every coordinate; the per-point pass only names the culprit.
+        if !(all_finite(x_t0.as_flattened()) && all_finite(x_t1.as_flattened())) {
+            check_points(names, points)?;
+        }
         self.validate()?;
         check_query(min_distance, tmax)?;
-        let initial_distance = squared_initial_distance.sqrt();
+
+        let largest = x_t0.as_flattened().iter().chain(x_t1.as_flattened()).fold(0.0_f64, |m, x| m.max(x.abs()));
+        let separation = Separation::new(self, largest, min_distance);
+        if separation.apart_on_an_axis(&x_t0, &x_t1, first, count, tmax) {
+            return Ok(None);
+        }
+        let initial_distance = squared_distance().sqrt();
         if initial_distance <= min_distance {
             return Ok(Some(0.0));
         }
-        if no_motion || tmax == 0.0 {
+        if x_t0 == x_t1 || tmax == 0.0 {
             return Ok(None);
         }
+        if separation.apart_in_distance(&x_t0, &x_t1, first, count, initial_distance, tmax) && !thin() {
+            return Ok(None);
+        }
+
         let s = self.conservative_rescaling;
         let tolerance = self.tolerance.min(0.5 * initial_distance);
         let added = ((1.0 - s) * (initial_distance - min_distance)).min(Self::MAX_ADDED_SEPARATION);
-        let options =
-            |min_distance, tolerance| CcdOptions { min_distance, tmax, tolerance, max_iterations: self.max_iterations };
-        let toi = run(&options(min_distance + added, tolerance))?;
-        match toi {
+        // Every setting is valid here: tolerance > 0 as initial_distance > min_distance >= 0,
+        // 0 < tmax <= 1, max_iterations >= 1 (validated).
+        let run = |min_distance, tolerance| {
+            time_of_impact::<F, DIM>(
+                &x_t0,
+                &x_t1,
+                &Settings { min_distance, tmax, tolerance, max_iterations: self.max_iterations },
+            )
+        };
+        match run(min_distance + added, tolerance) {
             Some(t) if t < Self::SMALL_TOI => {
                 let mut tolerance = tolerance;
-                let mut toi = run(&options(min_distance, tolerance))?;
+                let mut toi = run(min_distance, tolerance);
                 for _ in 0..Self::ZERO_TOI_RETRIES {
                     if toi != Some(0.0) {
                         break;
                     }
                     tolerance *= 0.1;
-                    toi = run(&options(min_distance, tolerance))?;
+                    toi = run(min_distance, tolerance);
                 }
                 Ok(toi.map(|t| t * s))
             }
             other => Ok(other),
         }
     }
+}
+
+/// What the two filters in front of the root finder need: how close the primitives may come
+/// before a search of [`TightInclusionCcd`] can report anything, and bounds on the rounding
+/// of the quantities the filters compare.
+///
+/// **Why a filtered pair changes no result.** The first search runs with the separation
+/// $d_e = d_{min} + \min(0.2 (d_0 - d_{min}), 10^{-4}) \le d_{min} + 10^{-4}$ and a tolerance
+/// $\tau \le$ `tolerance`. A box it reports was not discarded, and its hull meets the
+/// tolerance (or lies within $d_e$ of zero): on every axis $k$ each computed corner value is
+/// within $m_k + \tau$ of zero, $m_k$ the margin ($d_e$ plus twice the rounding bound), so the
+/// exact $F$ at the box's lowest corner (a point of the domain, also for a triangle) has every
+/// component within $r = d_e + \tau + 3 \cdot$ rounding of zero. A pair that provably keeps,
+/// at every time of $[0, t_{max}]$, some component of $F$ beyond $r$ for every $(u, v)$, or
+/// its distance beyond $\sqrt{\dim}\, r$, is therefore never reported: the search would
+/// return `None` after discarding every box. (The search can also stop at its iteration cap
+/// or on a box it can no longer split; both report a time the pair cannot reach, a false
+/// positive the filter removes.) Both filters hold their claims in floating point with the
+/// allowances below, orders of magnitude above the rounding they cover.
+struct Separation {
+    /// $r$ above, widened: every component of $F$ within this of zero may be reported.
+    axis_reach: f64,
+    /// Absolute allowance for rounding, relative to the largest coordinate.
+    absolute: f64,
+}
+
+impl Separation {
+    /// Relative widening of every bound (the rounding of a few operations is below 1e-15).
+    const RELATIVE: f64 = 1e-12;
+    /// Rounding of the distance functions, relative to the stencil's extent: the line-line
+    /// distance divides by $|u \times v|$, at least $1.6 \cdot 10^{-8} |u| |v|$ below the
+    /// parallel threshold, which amplifies rounding to a few $10^{-8}$ of the extent; the
+    /// point-triangle distance is only trusted on triangles at least as well shaped (`thin`).
+    const DISTANCE_RELATIVE_TO_EXTENT: f64 = 1e-6;
+
+    /// The reach of `ccd`'s search for `min_distance`, on coordinates at most `largest` in
+    /// magnitude.
+    fn new(ccd: &TightInclusionCcd, largest: f64, min_distance: f64) -> Self {
+        let absolute = Self::RELATIVE * largest + 1e-300;
+        let reach = min_distance + TightInclusionCcd::MAX_ADDED_SEPARATION + ccd.tolerance;
+        Self { axis_reach: reach * (1.0 + Self::RELATIVE) + absolute, absolute }
+    }
+
+    /// Whether the t0 distance `initial_distance` (computed), less what rounding may have
+    /// added to it and the most the relative motion can take off by `tmax`, still exceeds
+    /// $\sqrt{\dim}$ times the reach.
+    ///
+    /// The relative motion: the difference of a point of one primitive and a point of the
+    /// other is a convex combination of the differences $a_i - b_j$ of their vertices, so the
+    /// distance shrinks by at most $\max_{i, j} |\Delta a_i - \Delta b_j|$ per unit of time.
+    fn apart_in_distance<const DIM: usize>(
+        &self,
+        x_t0: &[[f64; DIM]; 4],
+        x_t1: &[[f64; DIM]; 4],
+        first: usize,
+        count: usize,
+        initial_distance: f64,
+        tmax: f64,
+    ) -> bool {
+        let mut extent = 0.0_f64;
+        for k in 0..DIM {
+            let (mut lower, mut upper) = (f64::INFINITY, f64::NEG_INFINITY);
+            for x in &x_t0[..count] {
+                lower = lower.min(x[k]);
+                upper = upper.max(x[k]);
+            }
+            extent = extent.max(upper - lower);
+        }
+        let mut motion = 0.0_f64;
+        for i in 0..first {
+            for j in first..count {
+                let mut squared = 0.0;
+                for k in 0..DIM {
+                    let relative = (x_t1[i][k] - x_t0[i][k]) - (x_t1[j][k] - x_t0[j][k]);
+                    squared += relative * relative;
+                }
+                motion = motion.max(squared);
+            }
+        }
+        let relative_motion = motion.sqrt() * (1.0 + Self::RELATIVE) + self.absolute;
+        let distance_allowance = Self::DISTANCE_RELATIVE_TO_EXTENT * extent + self.absolute;
+        let euclidean_reach = (DIM as f64).sqrt() * self.axis_reach * (1.0 + Self::RELATIVE);
+        initial_distance - distance_allowance - tmax * relative_motion > euclidean_reach
+    }
+
+    /// Whether at every time of `[0, tmax]` some axis keeps every point of one primitive
+    /// farther than `axis_reach` from every point of the other along it.
+    ///
+    /// On axis $k$, a point of the first primitive minus a point of the second lies at time
+    /// $t$ in $[l + t\,\dot l, h + t\,\dot h]$ with $l = \min a - \max b$ over the t0
+    /// coordinates, $\dot l = \min \Delta a - \max \Delta b$ over the displacements (and $h$,
+    /// $\dot h$ the other way round). The times at which that interval, widened by the
+    /// reach, contains 0 form an interval; the pair is apart when these intervals of the
+    /// axes and $[0, t_{max}]$ have nothing in common. Each quotient is widened outwards by
+    /// a few units in the last place (the rounding of $l$, $\dot l$, ... is in the reach).
+    fn apart_on_an_axis<const DIM: usize>(
+        &self,
+        x_t0: &[[f64; DIM]; 4],
+        x_t1: &[[f64; DIM]; 4],
+        first: usize,
+        count: usize,
+        tmax: f64,
+    ) -> bool {
+        let down = |t: f64| t * (1.0 - 4.0 * f64::EPSILON) - 1e-300;
+        let up = |t: f64| t * (1.0 + 4.0 * f64::EPSILON) + 1e-300;
+        let (mut t_low, mut t_high) = (0.0_f64, tmax);
+        for k in 0..DIM {
+            let range = |vertices: std::ops::Range<usize>| {
+                let (mut x, mut dx) = ([f64::INFINITY, f64::NEG_INFINITY], [f64::INFINITY, f64::NEG_INFINITY]);
+                for j in vertices {
+                    let (position, displacement) = (x_t0[j][k], x_t1[j][k] - x_t0[j][k]);
+                    x = [x[0].min(position), x[1].max(position)];
+                    dx = [dx[0].min(displacement), dx[1].max(displacement)];
+                }
+                (x, dx)
+            };
+            let ((a, da), (b, db)) = (range(0..first), range(first..count));
+            let (lower, lower_rate) = (a[0] - b[1] - self.axis_reach, da[0] - db[1]);
+            let (upper, upper_rate) = (a[1] - b[0] + self.axis_reach, da[1] - db[0]);
+            // lower + t lower_rate <= 0 ...
+            if lower > 0.0 {
+                if lower_rate >= 0.0 {
+                    return true;
+                }
+                t_low = t_low.max(down(lower / -lower_rate));
+            } else if lower_rate > 0.0 {
+                t_high = t_high.min(up(-lower / lower_rate));
+            }
+            // ... and upper + t upper_rate >= 0.
+            if upper < 0.0 {
+                if upper_rate <= 0.0 {
+                    return true;
+                }
+                t_low = t_low.max(down(-upper / upper_rate));
+            } else if upper_rate < 0.0 {
+                t_high = t_high.min(up(upper / -upper_rate));
+            }
+        }
+        t_low > t_high
+    }
+}
+
+/// Whether the triangle `(t0, t1, t2)` is too thin to trust the rounding bound of its
+/// distance: $|e_1 \times e_2|^2 < 10^{-8} |e_1|^2 |e_2|^2$ (an angle below $10^{-4}$).
+fn thin_triangle(t0: &Vector3<f64>, t1: &Vector3<f64>, t2: &Vector3<f64>) -> bool {
+    let (e1, e2) = (t1 - t0, t2 - t0);
+    !(e1.cross(&e2).norm_squared() >= 1e-8 * e1.norm_squared() * e2.norm_squared())
 }
 
 impl Default for TightInclusionCcd {
@@ -227,11 +415,15 @@ impl NarrowPhaseCcd for TightInclusionCcd {
         min_distance: f64,
         tmax: f64,
     ) -> Result<Option<f64>> {
-        check_points(&["p0_t0", "p1_t0", "p0_t1", "p1_t1"], &[p0_t0, p1_t0, p0_t1, p1_t1])?;
-        let no_motion = p0_t0 == p0_t1 && p1_t0 == p1_t1;
-        self.strategy(point_point_distance(p0_t0, p1_t0), no_motion, min_distance, tmax, |options| {
-            point_point_ccd(p0_t0, p1_t0, p0_t1, p1_t1, options)
-        })
+        self.query::<PointPoint, DIM>(
+            &["p0_t0", "p1_t0", "p0_t1", "p1_t1"],
+            &[p0_t0, p1_t0, p0_t1, p1_t1],
+            1,
+            || point_point_distance(p0_t0, p1_t0),
+            || false,
+            min_distance,
+            tmax,
+        )
     }
 
     fn point_edge_ccd<const DIM: usize>(
@@ -245,12 +437,15 @@ impl NarrowPhaseCcd for TightInclusionCcd {
         min_distance: f64,
         tmax: f64,
     ) -> Result<Option<f64>> {
-        check_points(&["p_t0", "e0_t0", "e1_t0", "p_t1", "e0_t1", "e1_t1"], &[p_t0, e0_t0, e1_t0, p_t1, e0_t1, e1_t1])?;
-        let no_motion = p_t0 == p_t1 && e0_t0 == e0_t1 && e1_t0 == e1_t1;
-        let d0 = point_edge_distance(p_t0, e0_t0, e1_t0, PointEdgeDistanceType::AUTO);
-        self.strategy(d0, no_motion, min_distance, tmax, |options| {
-            point_edge_ccd(p_t0, e0_t0, e1_t0, p_t1, e0_t1, e1_t1, options)
-        })
+        self.query::<PointEdge, DIM>(
+            &["p_t0", "e0_t0", "e1_t0", "p_t1", "e0_t1", "e1_t1"],
+            &[p_t0, e0_t0, e1_t0, p_t1, e0_t1, e1_t1],
+            1,
+            || point_edge_distance(p_t0, e0_t0, e1_t0, PointEdgeDistanceType::AUTO),
+            || false,
+            min_distance,
+            tmax,
+        )
     }
 
     fn edge_edge_ccd(
@@ -266,15 +461,15 @@ impl NarrowPhaseCcd for TightInclusionCcd {
         min_distance: f64,
         tmax: f64,
     ) -> Result<Option<f64>> {
-        check_points(
+        self.query::<EdgeEdge, 3>(
             &["ea0_t0", "ea1_t0", "eb0_t0", "eb1_t0", "ea0_t1", "ea1_t1", "eb0_t1", "eb1_t1"],
             &[ea0_t0, ea1_t0, eb0_t0, eb1_t0, ea0_t1, ea1_t1, eb0_t1, eb1_t1],
-        )?;
-        let no_motion = ea0_t0 == ea0_t1 && ea1_t0 == ea1_t1 && eb0_t0 == eb0_t1 && eb1_t0 == eb1_t1;
-        let d0 = edge_edge_distance(ea0_t0, ea1_t0, eb0_t0, eb1_t0, EdgeEdgeDistanceType::AUTO);
-        self.strategy(d0, no_motion, min_distance, tmax, |options| {
-            edge_edge_ccd(ea0_t0, ea1_t0, eb0_t0, eb1_t0, ea0_t1, ea1_t1, eb0_t1, eb1_t1, options)
-        })
+            2,
+            || edge_edge_distance(ea0_t0, ea1_t0, eb0_t0, eb1_t0, EdgeEdgeDistanceType::AUTO),
+            || false,
+            min_distance,
+            tmax,
+        )
     }
 
     fn point_triangle_ccd(
@@ -290,14 +485,14 @@ impl NarrowPhaseCcd for TightInclusionCcd {
         min_distance: f64,
         tmax: f64,
     ) -> Result<Option<f64>> {
-        check_points(
+        self.query::<PointTriangle, 3>(
             &["p_t0", "t0_t0", "t1_t0", "t2_t0", "p_t1", "t0_t1", "t1_t1", "t2_t1"],
             &[p_t0, t0_t0, t1_t0, t2_t0, p_t1, t0_t1, t1_t1, t2_t1],
-        )?;
-        let no_motion = p_t0 == p_t1 && t0_t0 == t0_t1 && t1_t0 == t1_t1 && t2_t0 == t2_t1;
-        let d0 = point_triangle_distance(p_t0, t0_t0, t1_t0, t2_t0, PointTriangleDistanceType::AUTO);
-        self.strategy(d0, no_motion, min_distance, tmax, |options| {
-            point_triangle_ccd(p_t0, t0_t0, t1_t0, t2_t0, p_t1, t0_t1, t1_t1, t2_t1, options)
-        })
+            1,
+            || point_triangle_distance(p_t0, t0_t0, t1_t0, t2_t0, PointTriangleDistanceType::AUTO),
+            || thin_triangle(t0_t0, t1_t0, t2_t0),
+            min_distance,
+            tmax,
+        )
     }
 }

@@ -7,7 +7,7 @@ use super::tight_inclusion::{CollisionFunction, time_of_impact};
 use crate::error::Result;
 
 /// $F(t, u) = p(t) - e_0(t) - u\,(e_1(t) - e_0(t))$, $u \in [0, 1]$.
-struct PointEdge;
+pub(crate) struct PointEdge;
 
 impl<const DIM: usize> CollisionFunction<DIM> for PointEdge {
     const PARAMETERS: usize = 1;

@@ -7,7 +7,7 @@ use super::tight_inclusion::{CollisionFunction, time_of_impact};
 use crate::error::Result;
 
 /// $F(t) = p_0(t) - p_1(t)$.
-struct PointPoint;
+pub(crate) struct PointPoint;
 
 impl<const DIM: usize> CollisionFunction<DIM> for PointPoint {
     const PARAMETERS: usize = 0;

@@ -8,7 +8,7 @@ use crate::error::Result;
 
 /// $F(t, u, v) = p(t) - t_0(t) - u\,(t_1(t) - t_0(t)) - v\,(t_2(t) - t_0(t))$,
 /// $u, v \ge 0$, $u + v \le 1$.
-struct PointTriangle;
+pub(crate) struct PointTriangle;
 
 impl CollisionFunction<3> for PointTriangle {
     const PARAMETERS: usize = 2;
