@@ -5,7 +5,8 @@ use diffipc::Error;
 use diffipc::broad_phase::BroadPhaseMethod;
 use diffipc::candidates::{Candidates, EdgeEdgeCandidate, FaceVertexCandidate};
 use diffipc::ccd::{
-    AdditiveCcd, NarrowPhaseCcd, TightInclusionCcd, compute_collision_free_stepsize, is_step_collision_free,
+    AdditiveCcd, NarrowPhaseCcd, TightInclusionCcd, compute_collision_free_stepsize,
+    compute_collision_free_stepsize_assuming_intersection_free, is_step_collision_free,
 };
 use diffipc::collisions::Collisions;
 use diffipc::intersections::{edge_triangle_intersect, has_intersections, segment_segment_intersect};
@@ -452,4 +453,45 @@ fn has_intersections_of_every_method_agrees_on_two_icospheres() {
             assert_eq!(has_intersections(&mesh, &vertices, method).unwrap(), expected, "shift {shift}, {method:?}");
         }
     }
+}
+
+#[test]
+fn hash_grid_step_from_the_cells_equals_the_brute_force_candidates() {
+    // The 3D hash-grid step runs the narrow phase straight from its grid's cells; the pairs
+    // must be those of the brute-force broad phase on the same swept boxes. Equal up to the
+    // search grid (each pair is searched up to the earliest impact found so far, which
+    // depends on the order of the work).
+    let mut rng = Rng(0x0bad_cafe_dead_beef);
+    let sphere = diffipc::mesh::generate::icosphere(2, 0.3);
+    let ccd = TightInclusionCcd::default();
+    let mut shortened = 0;
+    for scene in 0..8 {
+        let (mut v0, mut v1, mut faces) = (Vec::new(), Vec::new(), Vec::new());
+        for _ in 0..3 {
+            let center: [f64; 3] = std::array::from_fn(|_| 1.5 * rng.uniform());
+            let velocity: [f64; 3] = std::array::from_fn(|_| rng.uniform() - 0.5);
+            let base = v0.len() / 3;
+            for p in sphere.vertices.chunks(3) {
+                for k in 0..3 {
+                    v0.push(p[k] + center[k]);
+                    v1.push(p[k] + center[k] + velocity[k]);
+                }
+            }
+            faces.extend(sphere.faces.iter().map(|f| f.map(|v| v + base)));
+        }
+        let mesh = mesh_3d(&v0, &faces);
+        let min_distance = [0.0, 1e-3][scene % 2];
+        let ours =
+            compute_collision_free_stepsize_assuming_intersection_free(&mesh, &v0, &v1, HASH_GRID, min_distance, &ccd)
+                .unwrap();
+        let brute = Candidates::build(&mesh, &v0, Some(&v1), 0.5 * min_distance, BroadPhaseMethod::BruteForce)
+            .unwrap()
+            .compute_collision_free_stepsize(&mesh, &v0, &v1, min_distance, &ccd)
+            .unwrap();
+        assert!((ours - brute).abs() <= 1e-6 * brute, "scene {scene}: {ours} vs {brute}");
+        if ours < 1.0 {
+            shortened += 1;
+        }
+    }
+    assert!(shortened > 2, "{shortened}");
 }

@@ -46,6 +46,42 @@ fn swept_candidates(
     Candidates::build(mesh, vertices_t0, Some(vertices_t1), inflation_radius(min_distance), method)
 }
 
+/// The earliest time of impact over the pairs of the swept broad phase (1 if none), on
+/// arrays already checked: with the hash grid on a 3D surface mesh (no codimensional
+/// vertices or edges) straight from the grid's cells ([`super::swept_grid`]), otherwise
+/// through the candidate lists.
+fn earliest_impact<N: NarrowPhaseCcd>(
+    mesh: &CollisionMesh,
+    vertices_t0: &[f64],
+    vertices_t1: &[f64],
+    method: BroadPhaseMethod,
+    min_distance: f64,
+    narrow_phase: &N,
+) -> Result<f64> {
+    if method == BroadPhaseMethod::HashGrid
+        && mesh.dim() == 3
+        && mesh.codim_vertices().is_empty()
+        && mesh.codim_edges().is_empty()
+        && let Some(step) = super::swept_grid::stepsize(
+            mesh,
+            vertices_t0,
+            vertices_t1,
+            inflation_radius(min_distance),
+            min_distance,
+            narrow_phase,
+        )?
+    {
+        return Ok(step);
+    }
+    swept_candidates(mesh, vertices_t0, vertices_t1, min_distance, method)?.compute_collision_free_stepsize(
+        mesh,
+        vertices_t0,
+        vertices_t1,
+        min_distance,
+        narrow_phase,
+    )
+}
+
 /// The largest fraction $\alpha \in [0, 1]$ of the step from `vertices_t0` to `vertices_t1`
 /// (flat row-major, the mesh's dimension) such that on the linear trajectory up to $\alpha$
 /// no two elements of `mesh` come within `min_distance` (a distance), as far as the
@@ -71,14 +107,14 @@ pub fn compute_collision_free_stepsize<N: NarrowPhaseCcd>(
     narrow_phase: &N,
 ) -> Result<f64> {
     check_step(mesh, vertices_t0, vertices_t1, min_distance, narrow_phase)?;
-    let (candidates, intersecting) = rayon::join(
-        || swept_candidates(mesh, vertices_t0, vertices_t1, min_distance, method),
+    let (step, intersecting) = rayon::join(
+        || earliest_impact(mesh, vertices_t0, vertices_t1, method, min_distance, narrow_phase),
         || has_intersections(mesh, vertices_t0, method),
     );
     if intersecting? {
         return Ok(0.0);
     }
-    candidates?.compute_collision_free_stepsize(mesh, vertices_t0, vertices_t1, min_distance, narrow_phase)
+    step
 }
 
 /// [`compute_collision_free_stepsize`] without the intersection test of the start state
@@ -94,8 +130,7 @@ pub fn compute_collision_free_stepsize_assuming_intersection_free<N: NarrowPhase
     narrow_phase: &N,
 ) -> Result<f64> {
     check_step(mesh, vertices_t0, vertices_t1, min_distance, narrow_phase)?;
-    let candidates = swept_candidates(mesh, vertices_t0, vertices_t1, min_distance, method)?;
-    candidates.compute_collision_free_stepsize(mesh, vertices_t0, vertices_t1, min_distance, narrow_phase)
+    earliest_impact(mesh, vertices_t0, vertices_t1, method, min_distance, narrow_phase)
 }
 
 /// Whether the whole step from `vertices_t0` to `vertices_t1` keeps every pair of elements

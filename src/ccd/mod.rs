@@ -34,6 +34,7 @@ mod narrow_phase;
 mod point_edge_ccd;
 mod point_point_ccd;
 mod point_triangle_ccd;
+mod swept_grid;
 mod tight_inclusion;
 
 pub use additive::AdditiveCcd;
