@@ -153,10 +153,12 @@ impl TightInclusionCcd {
     ) -> Result<Option<f64>> {
         let count = points.len() / 2;
         let (mut x_t0, mut x_t1) = ([[0.0; DIM]; 4], [[0.0; DIM]; 4]);
+        let mut largest = 0.0_f64;
         for j in 0..count {
             for k in 0..DIM {
                 x_t0[j][k] = points[j][k];
                 x_t1[j][k] = points[count + j][k];
+                largest = largest.max(x_t0[j][k].abs()).max(x_t1[j][k].abs());
             }
         }
         // One vectorised test of every coordinate; the per-point pass only names the culprit.
@@ -166,7 +168,7 @@ impl TightInclusionCcd {
         self.validate()?;
         check_query(min_distance, tmax)?;
 
-        let largest = x_t0.as_flattened().iter().chain(x_t1.as_flattened()).fold(0.0_f64, |m, x| m.max(x.abs()));
+        // `largest` is used only below, where every coordinate is known to be finite.
         let separation = Separation::new(self, largest, min_distance);
         if separation.apart_on_an_axis(&x_t0, &x_t1, first, count, tmax) {
             return Ok(None);

@@ -13,11 +13,11 @@
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use nalgebra::Vector3;
 use rayon::prelude::*;
 
 use super::NarrowPhaseCcd;
 use crate::broad_phase::{Aabb, edge_boxes, face_boxes, vertex_boxes};
-use crate::candidates::{EdgeEdgeCandidate, FaceVertexCandidate};
 use crate::error::{Error, Result};
 use crate::mesh::CollisionMesh;
 
@@ -204,6 +204,10 @@ pub(crate) fn stepsize<N: NarrowPhaseCcd>(
             earliest.fetch_min(toi.max(0.0).to_bits(), Ordering::Relaxed);
         }
     };
+    // The mesh's rows index its vertices (checked when the mesh and the boxes were built) and
+    // both arrays fit the mesh (checked by the caller), so the points are read directly, in
+    // the order the candidates' `ccd` reads them.
+    let point = |x: &[f64], v: usize| Vector3::new(x[3 * v], x[3 * v + 1], x[3 * v + 2]);
     let num_cells = grid.cell_starts.len() - 1;
     (0..num_cells).into_par_iter().with_min_len(64).try_for_each(|cell| {
         let entries = &grid.entries[grid.cell_starts[cell] as usize..grid.cell_starts[cell + 1] as usize];
@@ -228,8 +232,21 @@ pub(crate) fn stepsize<N: NarrowPhaseCcd>(
                 if tmax == 0.0 {
                     return Ok(());
                 }
-                let candidate = EdgeEdgeCandidate { edge0_id: i.min(j), edge1_id: i.max(j) };
-                report(candidate.ccd(vertices_t0, vertices_t1, 3, edges, faces, min_distance, tmax, narrow_phase)?);
+                // In the candidates' order: the smaller edge row first.
+                let ([a0, a1], [b0, b1]) = if i < j { ([a0, a1], [b0, b1]) } else { ([b0, b1], [a0, a1]) };
+                let (x0, x1) = (|v| point(vertices_t0, v), |v| point(vertices_t1, v));
+                report(narrow_phase.edge_edge_ccd(
+                    &x0(a0),
+                    &x0(a1),
+                    &x0(b0),
+                    &x0(b1),
+                    &x1(a0),
+                    &x1(a1),
+                    &x1(b0),
+                    &x1(b1),
+                    min_distance,
+                    tmax,
+                )?);
             }
         }
         for &ef in cell_faces {
@@ -246,8 +263,20 @@ pub(crate) fn stepsize<N: NarrowPhaseCcd>(
                 if tmax == 0.0 {
                     return Ok(());
                 }
-                let candidate = FaceVertexCandidate { face_id, vertex_id };
-                report(candidate.ccd(vertices_t0, vertices_t1, 3, edges, faces, min_distance, tmax, narrow_phase)?);
+                let ([f0, f1, f2], v) = (face, vertex_id);
+                let (x0, x1) = (|v| point(vertices_t0, v), |v| point(vertices_t1, v));
+                report(narrow_phase.point_triangle_ccd(
+                    &x0(v),
+                    &x0(f0),
+                    &x0(f1),
+                    &x0(f2),
+                    &x1(v),
+                    &x1(f0),
+                    &x1(f1),
+                    &x1(f2),
+                    min_distance,
+                    tmax,
+                )?);
             }
         }
         Ok::<(), Error>(())
