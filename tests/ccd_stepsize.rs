@@ -270,21 +270,7 @@ fn random_scenes_keep_the_invariants() {
     let sphere = diffipc::mesh::generate::icosphere(1, 0.3);
     let mut tested = 0;
     for _ in 0..12 {
-        let (mut v0, mut v1, mut faces) = (Vec::new(), Vec::new(), Vec::new());
-        for _ in 0..3 {
-            let offset = sphere.num_vertices();
-            let center: [f64; 3] = std::array::from_fn(|_| 2.0 * rng.uniform());
-            let velocity: [f64; 3] = std::array::from_fn(|_| 2.0 * rng.uniform() - 1.0);
-            let base = v0.len() / 3;
-            for p in sphere.vertices.chunks(3) {
-                for k in 0..3 {
-                    v0.push(p[k] + center[k]);
-                    v1.push(p[k] + center[k] + velocity[k]);
-                }
-            }
-            faces.extend(sphere.faces.iter().map(|f| f.map(|v| v + base)));
-            let _ = offset;
-        }
+        let (v0, v1, faces) = three_moving_spheres(&mut rng, &sphere, 2.0, 1.0);
         let mesh = mesh_3d(&v0, &faces);
         if has_intersections(&mesh, &v0, HASH_GRID).unwrap() {
             continue;
@@ -407,6 +393,30 @@ fn exact_predicates_decide_touching_and_near_degenerate_cases() {
     assert!(!edge_triangle_intersect(&[0.9, 0.9, 1.5], &[0.9, 0.9, 2.0], &needle.0, &needle.1, &needle.2));
 }
 
+/// Three copies of `sphere` at random centres in `[0, spread)^3`, each moving by a random
+/// velocity in `[-speed, speed)^3` from t0 to t1: (positions at t0, at t1, faces).
+fn three_moving_spheres(
+    rng: &mut Rng,
+    sphere: &diffipc::mesh::TriangleMesh,
+    spread: f64,
+    speed: f64,
+) -> (Vec<f64>, Vec<f64>, Vec<[usize; 3]>) {
+    let (mut v0, mut v1, mut faces) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..3 {
+        let center: [f64; 3] = std::array::from_fn(|_| spread * rng.uniform());
+        let velocity: [f64; 3] = std::array::from_fn(|_| speed * (2.0 * rng.uniform() - 1.0));
+        let base = v0.len() / 3;
+        for p in sphere.vertices.chunks(3) {
+            for k in 0..3 {
+                v0.push(p[k] + center[k]);
+                v1.push(p[k] + center[k] + velocity[k]);
+            }
+        }
+        faces.extend(sphere.faces.iter().map(|f| f.map(|v| v + base)));
+    }
+    (v0, v1, faces)
+}
+
 /// Every edge against every face it shares no vertex with, by the exact test alone.
 fn brute_force_has_intersections(vertices: &[f64], faces: &[[usize; 3]]) -> bool {
     let point = |v: usize| [vertices[3 * v], vertices[3 * v + 1], vertices[3 * v + 2]];
@@ -483,19 +493,7 @@ fn hash_grid_step_from_the_cells_equals_the_brute_force_candidates() {
     let ccd = TightInclusionCcd::default();
     let mut shortened = 0;
     for scene in 0..8 {
-        let (mut v0, mut v1, mut faces) = (Vec::new(), Vec::new(), Vec::new());
-        for _ in 0..3 {
-            let center: [f64; 3] = std::array::from_fn(|_| 1.5 * rng.uniform());
-            let velocity: [f64; 3] = std::array::from_fn(|_| rng.uniform() - 0.5);
-            let base = v0.len() / 3;
-            for p in sphere.vertices.chunks(3) {
-                for k in 0..3 {
-                    v0.push(p[k] + center[k]);
-                    v1.push(p[k] + center[k] + velocity[k]);
-                }
-            }
-            faces.extend(sphere.faces.iter().map(|f| f.map(|v| v + base)));
-        }
+        let (v0, v1, faces) = three_moving_spheres(&mut rng, &sphere, 1.5, 0.5);
         let mesh = mesh_3d(&v0, &faces);
         let min_distance = [0.0, 1e-3][scene % 2];
         let ours =

@@ -8,6 +8,7 @@
 mod aabb;
 mod brute_force;
 mod bvh;
+mod cell_grid;
 mod grid;
 mod hash_grid;
 mod pairs;
@@ -24,6 +25,7 @@ pub use sweep_and_prune::SweepAndPrune;
 pub use sweep_and_tiniest_queue::SweepAndTiniestQueue;
 
 pub(crate) use aabb::check_element_indices;
+pub(crate) use cell_grid::{CellGrid, START_BITS, lowest_common_cell};
 
 /// Which pairs of boxes a broad phase considers.
 #[derive(Clone, Copy, Debug)]
