@@ -40,25 +40,14 @@ pub fn edge_triangle_intersect(e0: &[f64; 3], e1: &[f64; 3], t0: &[f64; 3], t1: 
 
 /// The segment and triangle lying in one plane: projected on a coordinate plane in which
 /// the triangle keeps a nonzero (exact) area, a projection that is one-to-one on the
-/// triangle's plane. The axis dropped is tried in the order of the floating-point normal's
-/// components, largest first; only the exact orientation decides. A triangle with no such
-/// projection is degenerate (its corners collinear or equal): it is the union of its edges,
-/// tested against the segment in space.
+/// triangle's plane ([`meet_in_projection`], the axes tried by [`axes_by_normal`]). A
+/// triangle with no such projection is degenerate (its corners collinear or equal): it is
+/// the union of its edges, tested against the segment in space.
 fn coplanar_intersect(e0: &[f64; 3], e1: &[f64; 3], t0: &[f64; 3], t1: &[f64; 3], t2: &[f64; 3]) -> bool {
-    let u: [f64; 3] = std::array::from_fn(|k| t1[k] - t0[k]);
-    let v: [f64; 3] = std::array::from_fn(|k| t2[k] - t0[k]);
-    let normal = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
-    let mut axes = [0, 1, 2];
-    axes.sort_by(|&i, &j| normal[j].abs().total_cmp(&normal[i].abs()));
-    for drop in axes {
-        let (a, b) = (project(e0, drop), project(e1, drop));
-        let t = [project(t0, drop), project(t1, drop), project(t2, drop)];
-        if orient2d(&t[0], &t[1], &t[2]) == Ordering::Equal {
-            continue;
-        }
-        return inside_triangle(&t, &a)
-            || inside_triangle(&t, &b)
-            || (0..3).any(|k| segment_segment_intersect(&a, &b, &t[k], &t[(k + 1) % 3]));
+    if let Some(meet) =
+        axes_by_normal(t0, t1, t2).into_iter().find_map(|drop| meet_in_projection(e0, e1, t0, t1, t2, drop))
+    {
+        return meet;
     }
     let t = [t0, t1, t2];
     (0..3).any(|k| segments_intersect(e0, e1, t[k], t[(k + 1) % 3]))
@@ -68,18 +57,41 @@ fn coplanar_intersect(e0: &[f64; 3], e1: &[f64; 3], t0: &[f64; 3], t1: &[f64; 3]
 /// axis of the floating-point normal's largest component, share no point (exactly). False
 /// when they do, or when the projected triangle has no area.
 fn projections_disjoint(e0: &[f64; 3], e1: &[f64; 3], t0: &[f64; 3], t1: &[f64; 3], t2: &[f64; 3]) -> bool {
+    meet_in_projection(e0, e1, t0, t1, t2, axes_by_normal(t0, t1, t2)[0]) == Some(false)
+}
+
+/// The three axes in the order of the triangle's floating-point normal components,
+/// largest first: the coordinate planes on which the triangle most likely keeps its area
+/// (only the exact orientation in [`meet_in_projection`] decides).
+fn axes_by_normal(t0: &[f64; 3], t1: &[f64; 3], t2: &[f64; 3]) -> [usize; 3] {
     let u: [f64; 3] = std::array::from_fn(|k| t1[k] - t0[k]);
     let v: [f64; 3] = std::array::from_fn(|k| t2[k] - t0[k]);
     let normal = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
-    let drop = (0..3).max_by(|&i, &j| normal[i].abs().total_cmp(&normal[j].abs())).unwrap_or(2);
+    let mut axes = [0, 1, 2];
+    axes.sort_by(|&i, &j| normal[j].abs().total_cmp(&normal[i].abs()));
+    axes
+}
+
+/// Whether the projections of the segment and the triangle without coordinate `drop` share
+/// a point (exact orientations); `None` when the projected triangle has no area.
+fn meet_in_projection(
+    e0: &[f64; 3],
+    e1: &[f64; 3],
+    t0: &[f64; 3],
+    t1: &[f64; 3],
+    t2: &[f64; 3],
+    drop: usize,
+) -> Option<bool> {
     let t = [project(t0, drop), project(t1, drop), project(t2, drop)];
     if orient2d(&t[0], &t[1], &t[2]) == Ordering::Equal {
-        return false;
+        return None;
     }
     let (a, b) = (project(e0, drop), project(e1, drop));
-    !(inside_triangle(&t, &a)
-        || inside_triangle(&t, &b)
-        || (0..3).any(|k| segment_segment_intersect(&a, &b, &t[k], &t[(k + 1) % 3])))
+    Some(
+        inside_triangle(&t, &a)
+            || inside_triangle(&t, &b)
+            || (0..3).any(|k| segment_segment_intersect(&a, &b, &t[k], &t[(k + 1) % 3])),
+    )
 }
 
 /// Whether `p` lies in the closed triangle `t` of nonzero area (exact orientations).
