@@ -24,18 +24,21 @@ pub(crate) struct CellGrid {
 
 impl CellGrid {
     /// The grid of `boxes` (one slice per kind, `kind_bits` bits to tell them apart), or
-    /// `None` when it does not fit: no boxes, too many for the packed entries, or a grid too
-    /// large even after coarsening.
+    /// `None` when it does not fit: no boxes of the first kind, too many boxes for the packed
+    /// entries, or a grid too large even after coarsening.
     ///
-    /// Cell side: `cell_size` (the caller's choice from the boxes' sizes; the domain's
-    /// largest extent if it is not positive), doubled while the grid would hold more than 8
-    /// cells per box or the boxes would touch more than 16 cells each on average (few huge
-    /// boxes among small ones), so memory stays linear in the input.
-    pub fn new(boxes: &[&[Aabb<3>]], kind_bits: u32, mut cell_size: f64) -> Option<Self> {
+    /// Cell side: `cell_factor` times the mean largest side of the first kind's boxes (the
+    /// domain's largest extent if that is not positive), doubled while the grid would hold
+    /// more than 8 cells per box or the boxes would touch more than 16 cells each on average
+    /// (few huge boxes among small ones), so memory stays linear in the input.
+    pub fn new(boxes: &[&[Aabb<3>]], kind_bits: u32, cell_factor: f64) -> Option<Self> {
         let total_boxes: usize = boxes.iter().map(|b| b.len()).sum();
-        if total_boxes == 0 || total_boxes >= 1 << (32 - kind_bits - START_BITS) {
+        let sized_by = boxes.first().filter(|b| !b.is_empty())?;
+        if total_boxes >= 1 << (32 - kind_bits - START_BITS) {
             return None;
         }
+        let largest_side = |b: &Aabb<3>| b.extent().into_iter().fold(0.0, f64::max);
+        let mut cell_size = cell_factor * sized_by.par_iter().map(largest_side).sum::<f64>() / sized_by.len() as f64;
         let all = || boxes.par_iter().flat_map(|b| b.par_iter());
         let domain = all().copied().reduce_with(|a, b| a.union(&b))?;
         let largest_extent = (0..3).map(|k| domain.max[k] - domain.min[k]).fold(0.0, f64::max);

@@ -5,9 +5,9 @@
 //!
 //! The pairs are exactly those of [`crate::candidates::Candidates::build`] on the same swept,
 //! inflated boxes (the boxes come from the same functions, the overlap test is
-//! [`Aabb::overlaps`], and elements sharing a vertex never pair), each offered once: only in
-//! the cell holding the lowest corner of the two boxes' intersection, where on every axis
-//! one of them starts. The general path builds, sorts and stores those pairs before the
+//! [`crate::broad_phase::Aabb::overlaps`], and elements sharing a vertex never pair), each
+//! offered once: only in the cell holding the lowest corner of the two boxes' intersection,
+//! where on every axis one of them starts. The general path builds, sorts and stores those pairs before the
 //! narrow phase reads them back; here the grid serves the edge-edge and the face-vertex
 //! pairs at once and no pair is stored.
 
@@ -17,7 +17,7 @@ use nalgebra::Vector3;
 use rayon::prelude::*;
 
 use super::NarrowPhaseCcd;
-use crate::broad_phase::{Aabb, CellGrid, START_BITS, edge_boxes, face_boxes, lowest_common_cell, vertex_boxes};
+use crate::broad_phase::{CellGrid, START_BITS, edge_boxes, face_boxes, lowest_common_cell, vertex_boxes};
 use crate::error::{Error, Result};
 use crate::mesh::CollisionMesh;
 
@@ -55,13 +55,8 @@ pub(crate) fn stepsize<N: NarrowPhaseCcd>(
     let (edges, faces) = (mesh.edges(), mesh.faces());
     let vertex_boxes = vertex_boxes::<3>(vertices_t0, Some(vertices_t1), inflation_radius)?;
     let (edge_boxes, face_boxes) = (edge_boxes(&vertex_boxes, edges)?, face_boxes(&vertex_boxes, faces)?);
-    if edge_boxes.is_empty() {
-        return Ok(None);
-    }
-    let largest_side = |b: &Aabb<3>| (b.max[0] - b.min[0]).max(b.max[1] - b.min[1]).max(b.max[2] - b.min[2]);
-    let mean_side = edge_boxes.par_iter().map(largest_side).sum::<f64>() / edge_boxes.len() as f64;
-    let Some(grid) = CellGrid::new(&[&edge_boxes, &face_boxes, &vertex_boxes], KIND_BITS, CELL_FACTOR * mean_side)
-    else {
+    // Sized by the edge boxes (the first kind).
+    let Some(grid) = CellGrid::new(&[&edge_boxes, &face_boxes, &vertex_boxes], KIND_BITS, CELL_FACTOR) else {
         return Ok(None);
     };
     // Non-negative f64 order equals the order of their bit patterns as u64, so the earliest

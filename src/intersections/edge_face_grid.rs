@@ -39,14 +39,9 @@ impl FaceGrid {
     /// Cell side: twice the mean largest side of the face boxes, coarsened as
     /// [`CellGrid::new`] says, so memory stays linear in the input.
     pub fn new(vertices: &[f64], faces: &[[usize; 3]]) -> Option<Self> {
-        if faces.is_empty() {
-            return None;
-        }
         let point = |v: usize| [vertices[3 * v], vertices[3 * v + 1], vertices[3 * v + 2]];
         let face_boxes: Vec<Aabb<3>> = faces.par_iter().with_min_len(1024).map(|f| box_of(f.map(point))).collect();
-        let mean_side = face_boxes.iter().map(|b| (0..3).map(|k| b.max[k] - b.min[k]).fold(0.0, f64::max)).sum::<f64>()
-            / face_boxes.len() as f64;
-        let grid = CellGrid::new(&[&face_boxes], 0, 2.0 * mean_side)?;
+        let grid = CellGrid::new(&[&face_boxes], 0, 2.0)?;
         Some(Self { grid, face_boxes })
     }
 
