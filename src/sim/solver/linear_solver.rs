@@ -4,7 +4,7 @@
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::solvers::Solve;
 use faer::sparse::SparseColMat;
-use faer::sparse::linalg::cholesky::{SymbolicCholesky, factorize_symbolic_cholesky};
+use faer::sparse::linalg::cholesky::{LltRef, SymbolicCholesky, factorize_symbolic_cholesky};
 use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
 use faer::{Conj, Par, Side};
 
@@ -32,6 +32,9 @@ struct Factorization {
     symbolic: SymbolicCholesky<usize>,
     values: Vec<f64>,
     scratch: MemBuffer,
+    /// Whether `values` hold the factor of the last matrix solved (its numeric factorization
+    /// succeeded).
+    factored: bool,
 }
 
 impl CholeskySolver {
@@ -54,11 +57,13 @@ impl CholeskySolver {
                 row_idx: pattern.row_idx().to_vec(),
                 values: vec![0.0; symbolic.len_val()],
                 scratch: MemBuffer::try_new(scratch).ok()?,
+                factored: false,
                 symbolic,
             });
             self.symbolic_factorizations += 1;
         }
         let f = self.cached.as_mut()?;
+        f.factored = false;
         let llt = f
             .symbolic
             .factorize_numeric_llt::<f64>(
@@ -71,6 +76,16 @@ impl CholeskySolver {
                 Default::default(),
             )
             .ok()?;
+        let x = solve_column(rhs, |x| llt.solve_in_place_with_conj(Conj::No, x, Par::Seq, MemStack::new(&mut f.scratch)));
+        f.factored = true;
+        x
+    }
+
+    /// Solves with the factor of the last matrix [`Self::solve`] factored (no factorization);
+    /// `None` if it has none.
+    pub(crate) fn solve_with_last_factor(&mut self, rhs: &[f64]) -> Option<Vec<f64>> {
+        let f = self.cached.as_mut().filter(|f| f.factored)?;
+        let llt = LltRef::new(&f.symbolic, &f.values);
         solve_column(rhs, |x| llt.solve_in_place_with_conj(Conj::No, x, Par::Seq, MemStack::new(&mut f.scratch)))
     }
 
