@@ -1,9 +1,12 @@
 //! The backward-Euler incremental potential of one time step, with its gradient and
 //! PSD-projected Hessian.
 
+use std::sync::Mutex;
+
 use faer::sparse::{SparseColMat, Triplet};
 
 use super::SolverOptions;
+use crate::candidates::Candidates;
 use crate::collisions::Collisions;
 use crate::error::{Error, Result};
 use crate::friction::{FrictionCollisions, FrictionPotential};
@@ -30,6 +33,23 @@ pub(crate) struct IncrementalPotential<'a> {
     pub(crate) barrier: BarrierPotential,
     /// The lagged friction, when $\mu > 0$ and there are contacts at the lagging point.
     pub(crate) friction: Option<(FrictionCollisions, FrictionPotential)>,
+    /// The broad phase of the last collision set built, reused while it holds.
+    pub(crate) candidates: Mutex<Option<NearbyCandidates>>,
+}
+
+/// Broad-phase candidates built at `at` (collision-mesh positions) with their boxes inflated
+/// `margin` beyond what a collision set needs.
+///
+/// A vertex that moves by at most $\delta$ in each coordinate moves every box it spans by at
+/// most that, so two boxes that overlap at the new positions, inflated by $r$, overlapped at
+/// `at` inflated by $r + \delta$. While no coordinate has moved more than `margin` since
+/// `at`, these candidates hold every pair the collision set needs, and the narrow phase
+/// (which keeps the pairs within $\hat d + d_{min}$) makes the same set from them. Newton's
+/// iterates after a step's first move little, so one broad phase serves most of them.
+pub(crate) struct NearbyCandidates {
+    at: Vec<f64>,
+    margin: f64,
+    candidates: Candidates,
 }
 
 /// A point of the solve: the full positions, the collision mesh's positions and the
@@ -45,8 +65,26 @@ impl IncrementalPotential<'_> {
     pub(crate) fn iterate(&self, x: Vec<f64>) -> Result<Iterate> {
         let collision_x = self.collision_mesh.vertices(&x)?;
         let o = self.options;
-        let collisions = Collisions::build(self.collision_mesh, &collision_x, o.dhat, o.dmin, o.broad_phase)?;
-        Ok(Iterate { x, collision_x, collisions })
+        let mesh = self.collision_mesh;
+        let mut cached = self.candidates.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        let moved = |c: &NearbyCandidates| {
+            c.at.iter().zip(&collision_x).fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()))
+        };
+        let nearby = match cached.take() {
+            Some(c) if moved(&c) <= c.margin => c,
+            _ => {
+                // The margin: the activation distance again, which a step's iterates after its
+                // first seldom leave.
+                let margin = o.dhat + o.dmin;
+                let radius = 0.5 * (o.dhat + o.dmin) + margin;
+                let candidates = Candidates::build(mesh, &collision_x, None, radius, o.broad_phase)?;
+                NearbyCandidates { at: collision_x.clone(), margin, candidates }
+            }
+        };
+        let collisions =
+            Collisions::from_candidates(&nearby.candidates, mesh, &collision_x, o.dhat, o.dmin, Default::default());
+        *cached = Some(nearby);
+        Ok(Iterate { x, collision_x, collisions: collisions? })
     }
 
     /// The friction velocities $(x - x_t)/h$ on the collision mesh.

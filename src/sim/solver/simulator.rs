@@ -91,6 +91,7 @@ impl Model {
             x_hat,
             barrier: BarrierPotential::new(o.dhat)?.with_derivatives(o.derivatives),
             friction: None,
+            candidates: Default::default(),
         })
     }
 
