@@ -103,6 +103,44 @@ fn every_broad_phase_gives_the_same_set() {
     }
 }
 
+/// The simulator's reuse of one broad phase: candidates built with their boxes inflated a
+/// margin `m` more serve every position moved by at most `m` per coordinate, giving the set
+/// a fresh build gives there (with area weighting, so weights are compared too).
+#[test]
+fn candidates_with_a_margin_serve_positions_moved_less_than_it() {
+    use diffipc::candidates::Candidates;
+    for case in [bunny(), two_cubes()] {
+        let (dhat, dmin) = (case.dhat, case.dmin);
+        let margin = dhat + dmin;
+        let options = CollisionSetOptions { use_area_weighting: true, ..Default::default() };
+        let method = BroadPhaseMethod::default();
+        let candidates =
+            Candidates::build(&case.mesh, &case.vertices, None, 0.5 * (dhat + dmin) + margin, method).unwrap();
+        let at_start = Collisions::build_with_options(&case.mesh, &case.vertices, dhat, dmin, method, options).unwrap();
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut changed = 0;
+        for trial in 0..4 {
+            // Every coordinate moved by up to the margin, some by exactly it.
+            let moved: Vec<f64> = case
+                .vertices
+                .iter()
+                .map(|x| {
+                    state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                    let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+                    let step =
+                        if trial == 0 { margin * if u < 0.5 { -1.0 } else { 1.0 } } else { margin * (2.0 * u - 1.0) };
+                    x + step
+                })
+                .collect();
+            let fresh = Collisions::build_with_options(&case.mesh, &moved, dhat, dmin, method, options).unwrap();
+            let reused = Collisions::from_candidates(&candidates, &case.mesh, &moved, dhat, dmin, options).unwrap();
+            assert_eq!(reused, fresh, "trial {trial}");
+            changed += usize::from(fresh != at_start);
+        }
+        assert!(changed > 0, "the moves change the collision set");
+    }
+}
+
 #[test]
 fn minimum_distance_equals_ipctk() {
     // ipctk's compute_minimum_distance (squared, thickness not subtracted).

@@ -67,9 +67,8 @@ impl IncrementalPotential<'_> {
         let o = self.options;
         let mesh = self.collision_mesh;
         let mut cached = self.candidates.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-        let moved = |c: &NearbyCandidates| {
-            c.at.iter().zip(&collision_x).fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()))
-        };
+        let moved =
+            |c: &NearbyCandidates| c.at.iter().zip(&collision_x).fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
         let nearby = match cached.take() {
             Some(c) if moved(&c) <= c.margin => c,
             _ => {

@@ -76,7 +76,8 @@ impl CholeskySolver {
                 Default::default(),
             )
             .ok()?;
-        let x = solve_column(rhs, |x| llt.solve_in_place_with_conj(Conj::No, x, Par::Seq, MemStack::new(&mut f.scratch)));
+        let x =
+            solve_column(rhs, |x| llt.solve_in_place_with_conj(Conj::No, x, Par::Seq, MemStack::new(&mut f.scratch)));
         f.factored = true;
         x
     }

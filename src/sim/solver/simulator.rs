@@ -576,7 +576,9 @@ impl Simulator {
         for _ in 0..self.model.options.polish_steps {
             let gradient = self.free_gradient(problem, at)?;
             let Some(direction) = self.newton_step(problem, at, &gradient, PSDProjectionMethod::None)? else { break };
-            if max_abs(&direction) <= f64::EPSILON * bbox_diagonal || self.collision_free_fraction(at, &direction)? < 1.0 {
+            if max_abs(&direction) <= f64::EPSILON * bbox_diagonal
+                || self.collision_free_fraction(at, &direction)? < 1.0
+            {
                 break;
             }
             let current = match energy {
