@@ -28,13 +28,13 @@ fn squashed(rest: Vec<f64>, faces: Vec<[usize; 3]>, dhat: f64, dmin: f64) -> Cas
 
 /// The tutorial: bunny.ply squashed to 1% of its height, dhat 1e-3.
 pub fn bunny() -> Case {
-    let bunny = read_mesh("/work/shared/data/meshes/bunny.ply").unwrap();
+    let bunny = read_mesh(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/meshes/bunny.ply")).unwrap();
     squashed(bunny.vertices, bunny.faces, 1e-3, 1e-5)
 }
 
 /// two-cubes-close.ply at rest; dhat 0.1, since at 1e-3 nothing is active (the gap is 6.3e-3).
 pub fn two_cubes() -> Case {
-    let cubes = read_mesh("/work/shared/data/meshes/two-cubes-close.ply").unwrap();
+    let cubes = read_mesh(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/meshes/two-cubes-close.ply")).unwrap();
     let mesh = CollisionMesh::new(cubes.vertices.clone(), 3, edges(&cubes.faces), cubes.faces).unwrap();
     Case { mesh, vertices: cubes.vertices, dhat: 0.1, dmin: 1e-3 }
 }

@@ -890,7 +890,7 @@ mod tutorial {
     }
 
     fn scene(name: &str, squash: bool, dhat: f64, dmin: f64, kappa: f64, eps_v: f64, speed: f64) -> Scene {
-        let surface = read_mesh(format!("/work/shared/data/meshes/{name}")).unwrap();
+        let surface = read_mesh(format!("{}/../shared/data/meshes/{name}", env!("CARGO_MANIFEST_DIR"))).unwrap();
         let mesh = CollisionMesh::new(surface.vertices.clone(), 3, edges(&surface.faces), surface.faces).unwrap();
         let mut vertices = surface.vertices;
         if squash {
