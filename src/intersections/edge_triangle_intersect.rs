@@ -19,12 +19,20 @@ use super::{orient2d, orient3d, segment_segment_intersect};
 /// such pairs first (the coplanar neighbours of a flat surface among them).
 pub fn edge_triangle_intersect(e0: &[f64; 3], e1: &[f64; 3], t0: &[f64; 3], t1: &[f64; 3], t2: &[f64; 3]) -> bool {
     let filtered = [orient3d_filtered(t0, t1, t2, e0), orient3d_filtered(t0, t1, t2, e1)];
+    // Where the filter leaves a side open: the axes by the normal, and whether the segment
+    // and the triangle meet in the first projection (`None`: it has no area there).
+    let mut projected = None;
     if let [Some(s0), Some(s1)] = filtered {
         if s0 == s1 {
             return false;
         }
-    } else if projections_disjoint(e0, e1, t0, t1, t2) {
-        return false;
+    } else {
+        let axes = axes_by_normal(t0, t1, t2);
+        let meet = meet_in_projection(e0, e1, t0, t1, t2, axes[0]);
+        if meet == Some(false) {
+            return false;
+        }
+        projected = Some((axes, meet));
     }
     let s0 = filtered[0].unwrap_or_else(|| orient3d(t0, t1, t2, e0));
     let s1 = filtered[1].unwrap_or_else(|| orient3d(t0, t1, t2, e1));
@@ -32,7 +40,12 @@ pub fn edge_triangle_intersect(e0: &[f64; 3], e1: &[f64; 3], t0: &[f64; 3], t1: 
         return false;
     }
     if s0 == Ordering::Equal && s1 == Ordering::Equal {
-        return coplanar_intersect(e0, e1, t0, t1, t2);
+        // The filter never answers `Equal`, so the first projection has been tried.
+        let (axes, first) = projected.unwrap_or_else(|| {
+            let axes = axes_by_normal(t0, t1, t2);
+            (axes, meet_in_projection(e0, e1, t0, t1, t2, axes[0]))
+        });
+        return coplanar_intersect(e0, e1, t0, t1, t2, axes, first);
     }
     let signs = [orient3d(e0, e1, t0, t1), orient3d(e0, e1, t1, t2), orient3d(e0, e1, t2, t0)];
     !(signs.contains(&Ordering::Greater) && signs.contains(&Ordering::Less))
@@ -40,24 +53,26 @@ pub fn edge_triangle_intersect(e0: &[f64; 3], e1: &[f64; 3], t0: &[f64; 3], t1: 
 
 /// The segment and triangle lying in one plane: projected on a coordinate plane in which
 /// the triangle keeps a nonzero (exact) area, a projection that is one-to-one on the
-/// triangle's plane ([`meet_in_projection`], the axes tried by [`axes_by_normal`]). A
-/// triangle with no such projection is degenerate (its corners collinear or equal): it is
-/// the union of its edges, tested against the segment in space.
-fn coplanar_intersect(e0: &[f64; 3], e1: &[f64; 3], t0: &[f64; 3], t1: &[f64; 3], t2: &[f64; 3]) -> bool {
+/// triangle's plane ([`meet_in_projection`], on the `axes` of [`axes_by_normal`] in turn,
+/// `first` the verdict on the first). A triangle with no such projection is degenerate (its
+/// corners collinear or equal): it is the union of its edges, tested against the segment in
+/// space.
+fn coplanar_intersect(
+    e0: &[f64; 3],
+    e1: &[f64; 3],
+    t0: &[f64; 3],
+    t1: &[f64; 3],
+    t2: &[f64; 3],
+    axes: [usize; 3],
+    first: Option<bool>,
+) -> bool {
     if let Some(meet) =
-        axes_by_normal(t0, t1, t2).into_iter().find_map(|drop| meet_in_projection(e0, e1, t0, t1, t2, drop))
+        first.or_else(|| axes[1..].iter().find_map(|&drop| meet_in_projection(e0, e1, t0, t1, t2, drop)))
     {
         return meet;
     }
     let t = [t0, t1, t2];
     (0..3).any(|k| segments_intersect(e0, e1, t[k], t[(k + 1) % 3]))
-}
-
-/// Whether the segment and the triangle are surely apart: their projections, dropping the
-/// axis of the floating-point normal's largest component, share no point (exactly). False
-/// when they do, or when the projected triangle has no area.
-fn projections_disjoint(e0: &[f64; 3], e1: &[f64; 3], t0: &[f64; 3], t1: &[f64; 3], t2: &[f64; 3]) -> bool {
-    meet_in_projection(e0, e1, t0, t1, t2, axes_by_normal(t0, t1, t2)[0]) == Some(false)
 }
 
 /// The three axes in the order of the triangle's floating-point normal components,
