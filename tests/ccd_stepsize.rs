@@ -465,6 +465,53 @@ fn has_intersections_of_every_method_equals_brute_force_on_random_soups() {
 }
 
 #[test]
+fn has_intersections_decides_touching_and_nearly_touching_pairs_at_every_scale() {
+    // A triangle in the plane z = o and a triangle standing on it (touching at one corner) or
+    // a few floating point steps above it (missing it), at scales below and beyond the f32
+    // range, where boxes compared in f32 coincide, vanish or become infinite: only the exact
+    // test may decide. Every method must agree with the brute force. (The exact predicates
+    // need products of three coordinates to neither underflow nor overflow, hence 2^±300.)
+    let mut checked = 0;
+    for scale in [2f64.powi(-300), 2f64.powi(-60), 1.0, 2f64.powi(127), 2f64.powi(300)] {
+        for offset in [0.0, scale / 3.0] {
+            for lift in [false, true] {
+                let base = if lift { offset + scale * f64::EPSILON } else { offset };
+                let vertices = vec![
+                    offset, offset, offset, //
+                    scale + offset, offset, offset, //
+                    offset, scale + offset, offset, //
+                    0.25 * scale + offset, 0.25 * scale + offset, base, //
+                    0.25 * scale + offset, 0.25 * scale + offset, scale + offset, //
+                    // A third triangle, apart from both.
+                    2.0 * scale + offset, offset, offset, //
+                    3.0 * scale + offset, offset, offset, //
+                    2.0 * scale + offset, scale + offset, offset, //
+                    0.5 * scale + offset, 0.25 * scale + offset, scale + offset,
+                ];
+                if vertices.iter().any(|x| !x.is_finite()) {
+                    continue;
+                }
+                // The standing triangle (3, 4, 8) touches the first one at vertex 3, or not at
+                // all when lifted.
+                let faces = [[0, 1, 2], [5, 6, 7], [3, 4, 8]];
+                let mesh = mesh_3d(&vertices, &faces);
+                let expected = brute_force_has_intersections(&vertices, &faces);
+                assert_eq!(expected, !lift, "scale {scale:e}, offset {offset:e}");
+                for method in BroadPhaseMethod::ALL {
+                    assert_eq!(
+                        has_intersections(&mesh, &vertices, method).unwrap(),
+                        expected,
+                        "scale {scale:e}, offset {offset:e}, lifted {lift}, {method:?}"
+                    );
+                }
+                checked += 1;
+            }
+        }
+    }
+    assert_eq!(checked, 20);
+}
+
+#[test]
 fn has_intersections_of_every_method_agrees_on_two_icospheres() {
     // Closed meshes: apart, overlapping, and coinciding (every face on the other's).
     let sphere = diffipc::mesh::generate::icosphere(1, 1.0);

@@ -2,10 +2,8 @@
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use rayon::prelude::*;
 
 use super::edge_face_grid::FaceGrid;
-use super::face_plane::{FacePlane, surely_misses};
 use super::{edge_triangle_intersect, segment_segment_intersect};
 use crate::broad_phase::{BoxPairs, BroadPhase, BroadPhaseMethod, edge_boxes, face_boxes, vertex_boxes};
 use crate::error::Result;
@@ -45,19 +43,11 @@ pub fn has_intersections(mesh: &CollisionMesh, vertices: &[f64], method: BroadPh
         return Ok(found.load(Ordering::Relaxed));
     }
     let point = |v: usize| [vertices[3 * v], vertices[3 * v + 1], vertices[3 * v + 2]];
-    // Most pairs near a face have both endpoints clearly on one side of its plane: that is
-    // decided by the plane's filter, prepared once per face, before the exact test.
-    let planes: Vec<FacePlane> = faces
-        .par_iter()
-        .with_min_len(1024)
-        .map(|&[t0, t1, t2]| FacePlane::new(&point(t0), &point(t1), &point(t2)))
-        .collect();
     let intersects = |e: usize, f: usize| {
         let ([a, b], face) = (edges[e], faces[f]);
         let [t0, t1, t2] = face;
         !face.contains(&a)
             && !face.contains(&b)
-            && !surely_misses(&planes[f], &point(a), &point(b))
             && edge_triangle_intersect(&point(a), &point(b), &point(t0), &point(t1), &point(t2))
     };
     if method == BroadPhaseMethod::HashGrid

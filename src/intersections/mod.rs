@@ -4,7 +4,6 @@
 
 mod edge_face_grid;
 mod edge_triangle_intersect;
-mod face_plane;
 mod has_intersections;
 mod predicates;
 mod segment_segment_intersect;
