@@ -56,6 +56,13 @@ impl<const DIM: usize> Aabb<DIM> {
         (0..DIM).all(|axis| self.min[axis] <= other.max[axis] && other.min[axis] <= self.max[axis])
     }
 
+    /// [`Self::overlaps`] with every comparison made (combined bitwise, no early exit): for
+    /// loops that gather verdicts without branching on each.
+    #[inline]
+    pub fn overlaps_branch_free(&self, other: &Self) -> bool {
+        (0..DIM).fold(true, |all, axis| all & (self.min[axis] <= other.max[axis]) & (other.min[axis] <= self.max[axis]))
+    }
+
     /// The midpoint of the box.
     #[inline]
     pub fn center(&self) -> [f64; DIM] {

@@ -80,65 +80,84 @@ pub(crate) fn stepsize<N: NarrowPhaseCcd>(
         let vertices_start = faces_start + entries[faces_start..].partition_point(|&e| kind(e) == FACE);
         let (cell_edges, cell_faces, cell_vertices) =
             (&entries[..faces_start], &entries[faces_start..vertices_start], &entries[vertices_start..]);
+        // Each inner loop gathers a chunk's verdicts (lowest common cell, no shared vertex,
+        // boxes overlap) into a bit mask with no branch on any of them, so the loads of
+        // several elements overlap and mispredictions are paid per offered pair only.
         for (p, &ep) in cell_edges.iter().enumerate() {
             let (i, [a0, a1]) = (id(ep), edges[id(ep)]);
-            for &eq in &cell_edges[p + 1..] {
-                if !lowest_common_cell(ep, eq) {
-                    continue;
+            for chunk in cell_edges[p + 1..].chunks(64) {
+                let mut mask = 0_u64;
+                for (k, &eq) in chunk.iter().enumerate() {
+                    let (j, [b0, b1]) = (id(eq), edges[id(eq)]);
+                    let offered = lowest_common_cell(ep, eq)
+                        & (a0 != b0)
+                        & (a0 != b1)
+                        & (a1 != b0)
+                        & (a1 != b1)
+                        & edge_boxes[i].overlaps_branch_free(&edge_boxes[j]);
+                    mask |= u64::from(offered) << k;
                 }
-                let (j, [b0, b1]) = (id(eq), edges[id(eq)]);
-                if a0 == b0 || a0 == b1 || a1 == b0 || a1 == b1 || !edge_boxes[i].overlaps(&edge_boxes[j]) {
-                    continue;
+                while mask != 0 {
+                    let eq = chunk[mask.trailing_zeros() as usize];
+                    mask &= mask - 1;
+                    let tmax = f64::from_bits(earliest.load(Ordering::Relaxed));
+                    if tmax == 0.0 {
+                        return Ok(());
+                    }
+                    let (j, [b0, b1]) = (id(eq), edges[id(eq)]);
+                    // In the candidates' order: the smaller edge row first.
+                    let ([a0, a1], [b0, b1]) = if i < j { ([a0, a1], [b0, b1]) } else { ([b0, b1], [a0, a1]) };
+                    let (x0, x1) = (|v| point(vertices_t0, v), |v| point(vertices_t1, v));
+                    report(narrow_phase.edge_edge_ccd(
+                        &x0(a0),
+                        &x0(a1),
+                        &x0(b0),
+                        &x0(b1),
+                        &x1(a0),
+                        &x1(a1),
+                        &x1(b0),
+                        &x1(b1),
+                        min_distance,
+                        tmax,
+                    )?);
                 }
-                let tmax = f64::from_bits(earliest.load(Ordering::Relaxed));
-                if tmax == 0.0 {
-                    return Ok(());
-                }
-                // In the candidates' order: the smaller edge row first.
-                let ([a0, a1], [b0, b1]) = if i < j { ([a0, a1], [b0, b1]) } else { ([b0, b1], [a0, a1]) };
-                let (x0, x1) = (|v| point(vertices_t0, v), |v| point(vertices_t1, v));
-                report(narrow_phase.edge_edge_ccd(
-                    &x0(a0),
-                    &x0(a1),
-                    &x0(b0),
-                    &x0(b1),
-                    &x1(a0),
-                    &x1(a1),
-                    &x1(b0),
-                    &x1(b1),
-                    min_distance,
-                    tmax,
-                )?);
             }
         }
         for &ef in cell_faces {
             let (face_id, face) = (id(ef), faces[id(ef)]);
-            for &ev in cell_vertices {
-                let vertex_id = id(ev);
-                if !lowest_common_cell(ef, ev)
-                    || face.contains(&vertex_id)
-                    || !face_boxes[face_id].overlaps(&vertex_boxes[vertex_id])
-                {
-                    continue;
+            for chunk in cell_vertices.chunks(64) {
+                let mut mask = 0_u64;
+                for (k, &ev) in chunk.iter().enumerate() {
+                    let vertex_id = id(ev);
+                    let offered = lowest_common_cell(ef, ev)
+                        & (face[0] != vertex_id)
+                        & (face[1] != vertex_id)
+                        & (face[2] != vertex_id)
+                        & face_boxes[face_id].overlaps_branch_free(&vertex_boxes[vertex_id]);
+                    mask |= u64::from(offered) << k;
                 }
-                let tmax = f64::from_bits(earliest.load(Ordering::Relaxed));
-                if tmax == 0.0 {
-                    return Ok(());
+                while mask != 0 {
+                    let v = id(chunk[mask.trailing_zeros() as usize]);
+                    mask &= mask - 1;
+                    let tmax = f64::from_bits(earliest.load(Ordering::Relaxed));
+                    if tmax == 0.0 {
+                        return Ok(());
+                    }
+                    let [f0, f1, f2] = face;
+                    let (x0, x1) = (|v| point(vertices_t0, v), |v| point(vertices_t1, v));
+                    report(narrow_phase.point_triangle_ccd(
+                        &x0(v),
+                        &x0(f0),
+                        &x0(f1),
+                        &x0(f2),
+                        &x1(v),
+                        &x1(f0),
+                        &x1(f1),
+                        &x1(f2),
+                        min_distance,
+                        tmax,
+                    )?);
                 }
-                let ([f0, f1, f2], v) = (face, vertex_id);
-                let (x0, x1) = (|v| point(vertices_t0, v), |v| point(vertices_t1, v));
-                report(narrow_phase.point_triangle_ccd(
-                    &x0(v),
-                    &x0(f0),
-                    &x0(f1),
-                    &x0(f2),
-                    &x1(v),
-                    &x1(f0),
-                    &x1(f1),
-                    &x1(f2),
-                    min_distance,
-                    tmax,
-                )?);
             }
         }
         Ok::<(), Error>(())
