@@ -52,25 +52,32 @@ impl BroadPhase for HashGrid {
             let cell_entries = &entries[range.clone()];
             let (cell_ids, cell_boxes) = (&ids[range.clone()], &cell_boxes[range]);
             let mut report = |p: usize, q: usize| {
-                // Only the cell holding the intersection's lowest corner reports the pair.
-                if (cell_entries[p] | cell_entries[q]) & all_axes != all_axes {
-                    return;
-                }
-                let (a, b) = (&cell_boxes[p], &cell_boxes[q]);
-                if a.overlaps(b) {
-                    let (i, j) = (cell_ids[p], cell_ids[q]);
-                    let pair = if within { [i, j] } else { [i, j - num_first] };
-                    if keep(pair[0], pair[1]) {
-                        out.push(pair);
-                    }
+                let (i, j) = (cell_ids[p], cell_ids[q]);
+                let pair = if within { [i, j] } else { [i, j - num_first] };
+                if keep(pair[0], pair[1]) {
+                    out.push(pair);
                 }
             };
             // Ids ascend within a cell, so the first set's entries come first.
             let split = if within { cell_ids.len() } else { cell_ids.partition_point(|&id| id < num_first) };
             for p in 0..split {
                 let second = if within { p + 1 } else { split };
-                for q in second..cell_ids.len() {
-                    report(p, q);
+                let (entry, aabb) = (cell_entries[p], &cell_boxes[p]);
+                // A chunk's verdicts (only the cell holding the intersection's lowest corner
+                // reports a pair; the boxes overlap) are gathered into a bit mask with no
+                // branch on any of them; only the offered pairs branch.
+                for start in (second..cell_ids.len()).step_by(64) {
+                    let end = (start + 64).min(cell_ids.len());
+                    let mut mask = 0_u64;
+                    for q in start..end {
+                        let offered = ((entry | cell_entries[q]) & all_axes == all_axes)
+                            & aabb.overlaps_branch_free(&cell_boxes[q]);
+                        mask |= u64::from(offered) << (q - start);
+                    }
+                    while mask != 0 {
+                        report(p, start + mask.trailing_zeros() as usize);
+                        mask &= mask - 1;
+                    }
                 }
             }
         })
