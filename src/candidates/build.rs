@@ -74,7 +74,7 @@ where
         let candidates_vv = method
             .overlapping_pairs(BoxPairs::Within(&boxes), &|p, q| can_collide(codim_vertices[p], codim_vertices[q]));
         candidates.vv = sorted_pairs(candidates_vv, boxes.len())
-            .into_par_iter()
+            .into_iter()
             .map(|[p, q]| VertexVertexCandidate { vertex0_id: codim_vertices[p], vertex1_id: codim_vertices[q] })
             .collect();
     }
@@ -86,7 +86,7 @@ where
     if DIM == 2 {
         let pairs = method.overlapping_pairs(BoxPairs::Between(mesh.edge_boxes, mesh.vertex_boxes), &edge_vertex_keep);
         candidates.ev = sorted_pairs(pairs, edges.len())
-            .into_par_iter()
+            .into_iter()
             .map(|[edge_id, vertex_id]| EdgeVertexCandidate { edge_id, vertex_id })
             .collect();
     } else {
@@ -98,7 +98,7 @@ where
                 edge_vertex_keep(codim_edges[p], codim_vertices[q])
             });
             candidates.ev = sorted_pairs(pairs, codim_edges.len())
-                .into_par_iter()
+                .into_iter()
                 .map(|[p, q]| EdgeVertexCandidate { edge_id: codim_edges[p], vertex_id: codim_vertices[q] })
                 .collect();
         }
@@ -112,7 +112,7 @@ where
                 && (can_collide(a0, b0) || can_collide(a0, b1) || can_collide(a1, b0) || can_collide(a1, b1))
         });
         candidates.ee = sorted_pairs(pairs, edges.len())
-            .into_par_iter()
+            .into_iter()
             .map(|[edge0_id, edge1_id]| EdgeEdgeCandidate { edge0_id, edge1_id })
             .collect();
 
@@ -122,10 +122,12 @@ where
                 !face.contains(&vertex_id) && face.iter().any(|&f| can_collide(vertex_id, f))
             });
         candidates.fv = sorted_pairs(pairs, faces.len())
-            .into_par_iter()
+            .into_iter()
             .map(|[face_id, vertex_id]| FaceVertexCandidate { face_id, vertex_id })
             .collect();
     }
+    // The pairs become candidates in place (`into_iter().map().collect()` reuses the buffer:
+    // a candidate is two ids, as a pair), not in a fresh vector whose pages would all fault.
     // Every list is now in canonical order: sorted, and symmetric pairs come as [i, j], i < j.
     candidates
 }
