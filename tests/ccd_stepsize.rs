@@ -476,18 +476,20 @@ fn has_intersections_decides_touching_and_nearly_touching_pairs_at_every_scale()
         for offset in [0.0, scale / 3.0] {
             for lift in [false, true] {
                 let base = if lift { offset + scale * f64::EPSILON } else { offset };
-                let vertices = vec![
-                    offset, offset, offset, //
-                    scale + offset, offset, offset, //
-                    offset, scale + offset, offset, //
-                    0.25 * scale + offset, 0.25 * scale + offset, base, //
-                    0.25 * scale + offset, 0.25 * scale + offset, scale + offset, //
+                let (s, o) = (scale, offset);
+                let points = [
+                    [o, o, o],
+                    [s + o, o, o],
+                    [o, s + o, o],
+                    [0.25 * s + o, 0.25 * s + o, base],
+                    [0.25 * s + o, 0.25 * s + o, s + o],
                     // A third triangle, apart from both.
-                    2.0 * scale + offset, offset, offset, //
-                    3.0 * scale + offset, offset, offset, //
-                    2.0 * scale + offset, scale + offset, offset, //
-                    0.5 * scale + offset, 0.25 * scale + offset, scale + offset,
+                    [2.0 * s + o, o, o],
+                    [3.0 * s + o, o, o],
+                    [2.0 * s + o, s + o, o],
+                    [0.5 * s + o, 0.25 * s + o, s + o],
                 ];
+                let vertices: Vec<f64> = points.concat();
                 if vertices.iter().any(|x| !x.is_finite()) {
                     continue;
                 }

@@ -134,8 +134,9 @@ impl FaceGrid {
                     for (k, &entry) in chunk.iter().enumerate() {
                         let face = &self.faces[(entry >> START_BITS) as usize];
                         let shares_vertex = face.corners.iter().fold(false, |s, &v| s | (v == a) | (v == b));
-                        let offered =
-                            lowest_common_cell(entry, edge_starts) & face.bounds.face_overlaps(&bounds) & !shares_vertex;
+                        let offered = lowest_common_cell(entry, edge_starts)
+                            & face.bounds.face_overlaps(&bounds)
+                            & !shares_vertex;
                         mask |= u64::from(offered) << k;
                     }
                     while mask != 0 {

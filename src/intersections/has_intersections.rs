@@ -2,7 +2,6 @@
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
-
 use super::edge_face_grid::FaceGrid;
 use super::{edge_triangle_intersect, segment_segment_intersect};
 use crate::broad_phase::{BoxPairs, BroadPhase, BroadPhaseMethod, edge_boxes, face_boxes, vertex_boxes};
