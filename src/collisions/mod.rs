@@ -38,15 +38,21 @@ pub trait Stencil: Sync + Send {
 
     /// The row-flattened positions `(x0, y0, [z0,] x1, ...)` of the stencil's vertices, read
     /// from `vertices` (flat row-major, `N / vertex_ids().len()` coordinates per vertex).
+    #[inline(always)]
     fn gather<const N: usize>(&self, vertices: &[f64]) -> SVector<f64, N> {
         let ids = self.vertex_ids();
         // Dispatching on the dimension makes the per-vertex copies fixed-size (one bounds
         // check per vertex, no division per entry) also where the stencil size is only known
         // at run time (friction collisions).
-        match N / ids.len() {
-            3 => gather_fixed::<N, 3>(ids, vertices),
-            2 => gather_fixed::<N, 2>(ids, vertices),
-            dim => SVector::from_fn(|i, _| vertices[ids[i / dim] * dim + i % dim]),
+        // The dimension is found by multiplying, not dividing: an integer division would
+        // stand between every stencil's ids and its loads.
+        if 3 * ids.len() == N {
+            gather_fixed::<N, 3>(ids, vertices)
+        } else if 2 * ids.len() == N {
+            gather_fixed::<N, 2>(ids, vertices)
+        } else {
+            let dim = N / ids.len();
+            SVector::from_fn(|i, _| vertices[ids[i / dim] * dim + i % dim])
         }
     }
 }
