@@ -4,9 +4,9 @@
 use nalgebra::{SMatrix, SVector};
 
 use crate::collisions::Stencil;
-use crate::scalar::{Energy, Handwritten, Scalar, constant, re};
+use crate::scalar::{Energy, Handwritten, Scalar, constant, re, select};
 
-use super::smooth_mu::{smooth_mu_f0, smooth_mu_f1_over_x, smooth_mu_f2};
+use super::smooth_mu::{smooth_mu_f0, smooth_mu_f0_at_rest, smooth_mu_f1_over_x, smooth_mu_f2};
 
 /// The type of the normal collision a friction collision was built from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -67,6 +67,7 @@ impl FrictionCollision {
 
     /// The tangential relative velocity $u = T^T \sum_i c_i v_i$ of the stencil velocities
     /// `v` (row-flattened), as a 2-vector (second entry 0 in 2D).
+    #[inline(always)]
     pub fn tangential_velocity<D: Scalar, const N: usize>(&self, v: &SVector<D, N>) -> [D; 2] {
         // Fixed-size loops per dimension: the stencil's size N / dim is then known.
         if self.dim == 3 {
@@ -188,17 +189,16 @@ impl FrictionCollisionEnergy<'_> {
 }
 
 impl<const N: usize> Energy<N> for FrictionCollisionEnergy<'_> {
+    #[inline(always)]
     fn value<D: Scalar>(&self, v: &SVector<D, N>) -> D {
         let c = self.collision;
         let [u0, u1] = c.tangential_velocity(v);
         let s = u0 * u0 + u1 * u1;
-        let f0 = if re(s) == 0.0 {
-            // At rest: μf₀(y) = μf₀(0) + μ_s y² / ε_v + O(y³), written in s = y² so that no square
-            // root of 0 is differentiated; the dropped terms have zero value, gradient and Hessian.
-            s * (c.mu_s / self.eps_v) + smooth_mu_f0(0.0, c.mu_s, c.mu_k, self.eps_v)
-        } else {
-            smooth_mu_f0(s.sqrt(), c.mu_s, c.mu_k, self.eps_v)
-        };
+        // At rest: μf₀(y) = μf₀(0) + μ_s y² / ε_v + O(y³), written in s = y² so that no square
+        // root of 0 is differentiated; the dropped terms have zero value, gradient and Hessian.
+        // Both forms computed, then picked (see `select`).
+        let at_rest = s * (c.mu_s / self.eps_v) + smooth_mu_f0_at_rest(c.mu_s, c.mu_k, self.eps_v);
+        let f0 = select(re(s) == 0.0, at_rest, smooth_mu_f0(s.sqrt(), c.mu_s, c.mu_k, self.eps_v));
         f0 * self.scale()
     }
 }

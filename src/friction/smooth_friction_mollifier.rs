@@ -2,7 +2,7 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use crate::scalar::{Energy, Handwritten, Scalar, constant, re};
+use crate::scalar::{Energy, Handwritten, Scalar, constant, re, select};
 
 /// $f_0(y) = -y^3 / (3 \epsilon_v^2) + y^2 / \epsilon_v + \epsilon_v / 3$ for $y < \epsilon_v$,
 /// $y$ from `eps_v` on: a $C^1$ stand-in for $|y|$ of the tangential speed $y \ge 0$.
@@ -32,10 +32,8 @@ pub fn smooth_friction_f2<D: Scalar>(y: D, eps_v: f64) -> D {
 /// $f_1(y) / y = 2 / \epsilon_v - y / \epsilon_v^2$ below `eps_v`, $1 / y$ from it on; finite
 /// at $y = 0$, which is why the gradient of the friction potential uses it.
 pub fn smooth_friction_f1_over_x<D: Scalar>(y: D, eps_v: f64) -> D {
-    if re(y) >= eps_v {
-        return y.recip();
-    }
-    constant::<D>(2.0 / eps_v) - y * (1.0 / (eps_v * eps_v))
+    // Both pieces computed, then picked (see `select`); 1 / y is infinite at 0, not picked.
+    select(re(y) >= eps_v, y.recip(), constant::<D>(2.0 / eps_v) - y * (1.0 / (eps_v * eps_v)))
 }
 
 /// $(f_2(y)\, y - f_1(y)) / y^3 = -1 / (y \epsilon_v^2)$ below `eps_v`, $-1 / y^3$ from it on

@@ -10,20 +10,14 @@ use nalgebra::{SMatrix, SVector};
 use super::smooth_friction_mollifier::{
     smooth_friction_f1, smooth_friction_f1_over_x, smooth_friction_f2, smooth_friction_f2_x_minus_f1_over_x3,
 };
-use crate::scalar::{Energy, Handwritten, Scalar, constant, re};
+use crate::scalar::{Energy, Handwritten, Scalar, constant, re, select};
 
 /// $\mu(y) = \mu_s + (\mu_k - \mu_s)\, g(y / \epsilon_v)$ (see the module), for `y` $\ge 0$.
 pub fn smooth_mu<D: Scalar>(y: D, mu_s: f64, mu_k: f64, eps_v: f64) -> D {
     let z = y * (1.0 / eps_v);
-    let blend = if re(z) >= 1.0 {
-        constant(1.0)
-    } else if re(z) < 0.5 {
-        z * z * 2.0
-    } else {
-        let r = -z + 1.0;
-        -(r * r * 2.0) + 1.0
-    };
-    blend * (mu_k - mu_s) + mu_s
+    let r = -z + 1.0;
+    let rising = select(re(z) < 0.5, z * z * 2.0, -(r * r * 2.0) + 1.0);
+    select(re(z) >= 1.0, constant(1.0), rising) * (mu_k - mu_s) + mu_s
 }
 
 /// $\mu'(y)$: $4 \Delta z / \epsilon_v$ below $z = 1/2$, $4 \Delta (1 - z) / \epsilon_v$ up to
@@ -61,18 +55,22 @@ pub fn smooth_mu_second_derivative(y: f64, mu_s: f64, mu_k: f64, eps_v: f64) -> 
 /// $F(z) = z^2 - z^3/3 = \int_0^z f_1$, $G(z) = \int_0^z g f_1$: $z^4 - 2 z^5 / 5$ below $z = 1/2$,
 /// $-z^2 + 3 z^3 - 2 z^4 + 2 z^5 / 5 + 3/80$ above.
 pub fn smooth_mu_f0<D: Scalar>(y: D, mu_s: f64, mu_k: f64, eps_v: f64) -> D {
-    if re(y) >= eps_v {
-        return y * mu_k;
-    }
+    // Both pieces and the constant tail computed, then picked (see `select`).
     let z = y * (1.0 / eps_v);
     let z2 = z * z;
     let f = z2 * (-z * (1.0 / 3.0) + 1.0) - 2.0 / 3.0;
-    let g = if re(z) < 0.5 {
-        z2 * z2 * (-z * 0.4 + 1.0)
-    } else {
-        z2 * (z * (z * (z * 0.4 - 2.0) + 3.0) - 1.0) + 3.0 / 80.0
-    } - 7.0 / 16.0;
-    (f * mu_s + g * (mu_k - mu_s) + mu_k) * eps_v
+    let g = select(
+        re(z) < 0.5,
+        z2 * z2 * (-z * 0.4 + 1.0),
+        z2 * (z * (z * (z * 0.4 - 2.0) + 3.0) - 1.0) + 3.0 / 80.0,
+    ) - 7.0 / 16.0;
+    select(re(y) >= eps_v, y * mu_k, (f * mu_s + g * (mu_k - mu_s) + mu_k) * eps_v)
+}
+
+/// [`smooth_mu_f0`] at rest ($y = 0$): $\epsilon_v (\mu_k - 2 \mu_s / 3 - 7 \Delta / 16)$, the
+/// same operations on the same numbers, so the same rounding.
+pub fn smooth_mu_f0_at_rest(mu_s: f64, mu_k: f64, eps_v: f64) -> f64 {
+    (-(2.0 / 3.0) * mu_s + -(7.0 / 16.0) * (mu_k - mu_s) + mu_k) * eps_v
 }
 
 /// $\mu(y) f_1(y)$, the derivative of [`smooth_mu_f0`].

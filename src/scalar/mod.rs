@@ -31,3 +31,16 @@ pub fn re<D: Scalar>(x: D) -> f64 {
 pub fn constant<D: Scalar>(c: f64) -> D {
     D::from(c)
 }
+
+/// `a` where `condition` holds, else `b`: both already computed, so for `f64` this is a
+/// select (a compare and a blend), not a branch.
+///
+/// Kernels whose pieces are picked by data (a speed below or above a threshold) compute
+/// every piece and pick with this: a branch on such data is mispredicted about as often as
+/// not, and every misprediction discards the work the processor had started on the next
+/// stencils. Pieces must be safe to compute outside their range (a non-finite value there
+/// is fine: it is not picked).
+#[inline(always)]
+pub fn select<D: Scalar>(condition: bool, a: D, b: D) -> D {
+    if condition { a } else { b }
+}
