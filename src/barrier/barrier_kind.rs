@@ -35,7 +35,7 @@ macro_rules! dispatch {
 }
 
 impl Barrier for BarrierKind {
-    #[inline]
+    #[inline(always)]
     fn value<D: Scalar>(&self, d: D, dhat: f64) -> D {
         dispatch!(self, value(d, dhat))
     }

@@ -9,6 +9,7 @@ use crate::scalar::{Scalar, constant, re};
 pub struct ClampedLogBarrier;
 
 impl Barrier for ClampedLogBarrier {
+    #[inline(always)]
     fn value<D: Scalar>(&self, d: D, dhat: f64) -> D {
         if re(d) <= 0.0 {
             return constant(f64::INFINITY);

@@ -49,6 +49,7 @@ impl CollisionStencil<12> for EdgeEdgeCollision {
     fn weight(&self) -> f64 {
         self.weight
     }
+    #[inline(always)]
     fn distance<D: Scalar>(&self, x: &SVector<D, 12>) -> D {
         let [a0, a1, b0, b1] = split(x);
         edge_edge_distance(&a0, &a1, &b0, &b1, self.dtype)
@@ -64,6 +65,7 @@ impl CollisionStencil<12> for EdgeEdgeCollision {
     fn is_mollified(&self) -> bool {
         true
     }
+    #[inline(always)]
     fn mollifier<D: Scalar>(&self, x: &SVector<D, 12>) -> D {
         let [a0, a1, b0, b1] = split(x);
         edge_edge_mollifier(&a0, &a1, &b0, &b1, self.eps_x)

@@ -30,6 +30,7 @@ impl CollisionStencil<12> for FaceVertexCollision {
     fn weight(&self) -> f64 {
         self.weight
     }
+    #[inline(always)]
     fn distance<D: Scalar>(&self, x: &SVector<D, 12>) -> D {
         let v = |i: usize| x.fixed_rows::<3>(i * 3).into_owned();
         point_plane_distance(&v(0), &v(1), &v(2), &v(3))

@@ -6,6 +6,7 @@ use super::stencil::{edge_edge_split, impl_stencil_energy, matrix_cross};
 
 /// $|u \times v|^2$ with $u = e_{a1} - e_{a0}$, $v = e_{b1} - e_{b0}$: the squared norm of the
 /// cross product of the two edge vectors (zero when the edges are parallel).
+#[inline(always)]
 pub fn edge_edge_cross_squarednorm<D: Scalar>(
     ea0: &SVector<D, 3>,
     ea1: &SVector<D, 3>,

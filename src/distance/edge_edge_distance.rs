@@ -20,6 +20,7 @@ enum Pair {
     LineLine,
 }
 
+#[inline(always)]
 fn pair(dtype: EdgeEdgeDistanceType) -> Pair {
     use EdgeEdgeDistanceType::*;
     match dtype {
@@ -36,6 +37,7 @@ fn pair(dtype: EdgeEdgeDistanceType) -> Pair {
 }
 
 /// `dtype`, with `AUTO` replaced by [`edge_edge_distance_type`] of the real parts.
+#[inline(always)]
 fn resolve<D: Scalar>(
     ea0: &SVector<D, 3>,
     ea1: &SVector<D, 3>,
@@ -56,6 +58,7 @@ fn resolve<D: Scalar>(
 ///
 /// With `AUTO` parallel and zero-length edges get a point-edge or point-point type, so the
 /// result and its derivatives are never NaN.
+#[inline(always)]
 pub fn edge_edge_distance<D: Scalar>(
     ea0: &SVector<D, 3>,
     ea1: &SVector<D, 3>,

@@ -21,6 +21,7 @@ pub fn edge_edge_mollifier_threshold(
 
 /// $m(x, \epsilon_x)$ with $x = |(e_{a1} - e_{a0}) \times (e_{b1} - e_{b0})|^2$: the
 /// [`mollifier`] of the edge pair's [`edge_edge_cross_squarednorm`].
+#[inline(always)]
 pub fn edge_edge_mollifier<D: Scalar>(
     ea0: &SVector<D, 3>,
     ea1: &SVector<D, 3>,

@@ -14,6 +14,7 @@ use crate::scalar::Scalar;
 /// plane contains line b shifted by $-e_{b0}$ and is parallel to line a). Parallel lines
 /// ($n = 0$) span no plane: the distance is then that between the parallel lines (the
 /// point-line distance of [`point_plane_distance`]'s fallback), so it is never NaN.
+#[inline(always)]
 pub fn line_line_distance<D: Scalar>(
     ea0: &SVector<D, 3>,
     ea1: &SVector<D, 3>,

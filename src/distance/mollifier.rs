@@ -4,6 +4,7 @@ use crate::scalar::{Energy, Handwritten, Scalar, re};
 
 /// The edge-edge mollifier $m(x) = (2 - x / \epsilon_x)(x / \epsilon_x)$ for
 /// $x < \epsilon_x$, 1 beyond: a $C^1$ ramp from 0 to 1 that switches parallel edge pairs off.
+#[inline(always)]
 pub fn mollifier<D: Scalar>(x: D, eps_x: f64) -> D {
     if re(x) < eps_x {
         let r = x / eps_x;

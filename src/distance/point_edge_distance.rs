@@ -14,6 +14,7 @@ use crate::scalar::Scalar;
 /// [`point_edge_distance_type`].
 ///
 /// A zero-length edge gives the point-point distance to `e0`.
+#[inline(always)]
 pub fn point_edge_distance<D: Scalar, const DIM: usize>(
     p: &SVector<D, DIM>,
     e0: &SVector<D, DIM>,

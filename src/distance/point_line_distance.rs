@@ -12,6 +12,7 @@ use crate::scalar::{Scalar, re};
 ///
 /// A zero-length edge (`e0 == e1`) has no line; the distance is then the point-point
 /// distance to `e0`.
+#[inline(always)]
 pub fn point_line_distance<D: Scalar, const DIM: usize>(
     p: &SVector<D, DIM>,
     e0: &SVector<D, DIM>,

@@ -15,6 +15,7 @@ use crate::scalar::{Scalar, re};
 /// point-line distance to the line through the triangle's longest edge (point-point when
 /// all three vertices coincide), which for the constant map that turns line-line distance
 /// into point-plane distance is the distance between the parallel lines.
+#[inline(always)]
 pub fn point_plane_distance<D: Scalar>(
     p: &SVector<D, 3>,
     t0: &SVector<D, 3>,

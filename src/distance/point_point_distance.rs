@@ -6,6 +6,7 @@ use super::stencil::{add_gradient_blocks, add_hessian_blocks, impl_stencil_energ
 use crate::scalar::Scalar;
 
 /// Squared distance between two points: $d = \lVert p_0 - p_1 \rVert^2$.
+#[inline(always)]
 pub fn point_point_distance<D: Scalar, const DIM: usize>(p0: &SVector<D, DIM>, p1: &SVector<D, DIM>) -> D {
     let difference = p0 - p1;
     difference.dot(&difference)

@@ -44,6 +44,7 @@ fn feature<D: Scalar>(
 ///
 /// A degenerate (zero-area) triangle is classified by its closest edge, so `AUTO` never
 /// evaluates its plane.
+#[inline(always)]
 pub fn point_triangle_distance<D: Scalar>(
     p: &SVector<D, 3>,
     t0: &SVector<D, 3>,

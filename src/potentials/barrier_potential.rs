@@ -164,6 +164,7 @@ impl LocalPotential for LocalBarrier {
 }
 
 impl<const N: usize, C: CollisionStencil<N>> Energy<N> for BarrierCollisionEnergy<'_, C> {
+    #[inline(always)]
     fn value<D: Scalar>(&self, x: &SVector<D, N>) -> D {
         let b = self.barrier.value(self.collision.distance(x) - self.dmin_squared, self.activation);
         let scale = self.collision.weight() * self.stiffness;
