@@ -39,7 +39,7 @@ impl Barrier for BarrierKind {
     fn value<D: Scalar>(&self, d: D, dhat: f64) -> D {
         dispatch!(self, value(d, dhat))
     }
-    #[inline]
+    #[inline(always)]
     fn first_derivative(&self, d: f64, dhat: f64) -> f64 {
         dispatch!(self, first_derivative(d, dhat))
     }
@@ -47,7 +47,7 @@ impl Barrier for BarrierKind {
     fn second_derivative(&self, d: f64, dhat: f64) -> f64 {
         dispatch!(self, second_derivative(d, dhat))
     }
-    #[inline]
+    #[inline(always)]
     fn value_and_first_derivative(&self, d: f64, dhat: f64) -> (f64, f64) {
         dispatch!(self, value_and_first_derivative(d, dhat))
     }

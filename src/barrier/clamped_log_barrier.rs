@@ -21,6 +21,7 @@ impl Barrier for ClampedLogBarrier {
         -(d_minus_dhat * d_minus_dhat) * log_ratio(d, dhat)
     }
 
+    #[inline(always)]
     fn first_derivative(&self, d: f64, dhat: f64) -> f64 {
         barrier_first_derivative(d, dhat)
     }
@@ -30,6 +31,7 @@ impl Barrier for ClampedLogBarrier {
     }
 
     /// One logarithm for both, each formula as in `value` and `barrier_first_derivative`.
+    #[inline(always)]
     fn value_and_first_derivative(&self, d: f64, dhat: f64) -> (f64, f64) {
         if d <= 0.0 {
             return (f64::INFINITY, 0.0);
@@ -54,6 +56,7 @@ pub fn barrier(d: f64, dhat: f64) -> f64 {
 
 /// $b'(d) = (\hat d - d)\,(2 \ln(d / \hat d) + (d - \hat d) / d)$ of the clamped log barrier
 /// on $0 < d < \hat d$, 0 elsewhere.
+#[inline(always)]
 pub fn barrier_first_derivative(d: f64, dhat: f64) -> f64 {
     if d <= 0.0 || d >= dhat {
         return 0.0;

@@ -54,6 +54,7 @@ impl CollisionStencil<12> for EdgeEdgeCollision {
         let [a0, a1, b0, b1] = split(x);
         edge_edge_distance(&a0, &a1, &b0, &b1, self.dtype)
     }
+    #[inline(always)]
     fn distance_gradient(&self, x: &SVector<f64, 12>) -> SVector<f64, 12> {
         let [a0, a1, b0, b1] = split(x);
         edge_edge_distance_gradient(&a0, &a1, &b0, &b1, self.dtype)
@@ -70,6 +71,7 @@ impl CollisionStencil<12> for EdgeEdgeCollision {
         let [a0, a1, b0, b1] = split(x);
         edge_edge_mollifier(&a0, &a1, &b0, &b1, self.eps_x)
     }
+    #[inline(always)]
     fn mollifier_gradient(&self, x: &SVector<f64, 12>) -> SVector<f64, 12> {
         let [a0, a1, b0, b1] = split(x);
         edge_edge_mollifier_gradient(&a0, &a1, &b0, &b1, self.eps_x)
@@ -80,6 +82,7 @@ impl CollisionStencil<12> for EdgeEdgeCollision {
     }
     /// The cross product's squared norm once for both; as [`edge_edge_mollifier`] and
     /// [`edge_edge_mollifier_gradient`] (the same roundings).
+    #[inline(always)]
     fn mollifier_with_gradient(&self, x: &SVector<f64, 12>) -> (f64, Option<SVector<f64, 12>>) {
         let [a0, a1, b0, b1] = split(x);
         let c = edge_edge_cross_squarednorm(&a0, &a1, &b0, &b1);

@@ -36,6 +36,7 @@ macro_rules! impl_edge_vertex {
                 let v = |i: usize| x.fixed_rows::<$dim>(i * $dim).into_owned();
                 point_line_distance::<D, $dim>(&v(0), &v(1), &v(2))
             }
+            #[inline(always)]
             fn distance_gradient(&self, x: &SVector<f64, $n>) -> SVector<f64, $n> {
                 let v = |i: usize| x.fixed_rows::<$dim>(i * $dim).into_owned();
                 point_line_distance_gradient::<$dim, $n>(&v(0), &v(1), &v(2))

@@ -35,6 +35,7 @@ impl CollisionStencil<12> for FaceVertexCollision {
         let v = |i: usize| x.fixed_rows::<3>(i * 3).into_owned();
         point_plane_distance(&v(0), &v(1), &v(2), &v(3))
     }
+    #[inline(always)]
     fn distance_gradient(&self, x: &SVector<f64, 12>) -> SVector<f64, 12> {
         let v = |i: usize| x.fixed_rows::<3>(i * 3).into_owned();
         point_plane_distance_gradient(&v(0), &v(1), &v(2), &v(3))

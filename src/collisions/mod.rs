@@ -115,6 +115,7 @@ pub trait CollisionStencil<const N: usize>: Stencil {
         constant(1.0)
     }
     /// $\nabla m(x)$.
+    #[inline(always)]
     fn mollifier_gradient(&self, _x: &SVector<f64, N>) -> SVector<f64, N> {
         SVector::zeros()
     }
@@ -125,6 +126,7 @@ pub trait CollisionStencil<const N: usize>: Stencil {
     /// $m(x)$ and $\nabla m(x)$ in one evaluation of what they share, the gradient `None`
     /// where it is zero (beyond the mollifier's threshold, or not mollified), so callers
     /// can skip a product with a zero vector.
+    #[inline(always)]
     fn mollifier_with_gradient(&self, x: &SVector<f64, N>) -> (f64, Option<SVector<f64, N>>) {
         if self.is_mollified() { (self.mollifier(x), Some(self.mollifier_gradient(x))) } else { (1.0, None) }
     }

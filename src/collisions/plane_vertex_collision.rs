@@ -40,6 +40,7 @@ macro_rules! impl_plane_vertex {
                 }
                 s * s
             }
+            #[inline(always)]
             fn distance_gradient(&self, x: &SVector<f64, $dim>) -> SVector<f64, $dim> {
                 let n = SVector::<f64, $dim>::from_column_slice(self.plane.normal());
                 let o = SVector::<f64, $dim>::from_column_slice(self.plane.origin());

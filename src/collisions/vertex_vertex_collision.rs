@@ -34,6 +34,7 @@ macro_rules! impl_vertex_vertex {
                     &x.fixed_rows::<$dim>($dim).into_owned(),
                 )
             }
+            #[inline(always)]
             fn distance_gradient(&self, x: &SVector<f64, $n>) -> SVector<f64, $n> {
                 point_point_distance_gradient::<$dim, $n>(
                     &x.fixed_rows::<$dim>(0).into_owned(),

@@ -20,6 +20,7 @@ pub fn edge_edge_cross_squarednorm<D: Scalar>(
 /// Gradient of [`edge_edge_cross_squarednorm`] with respect to (ea0, ea1, eb0, eb1).
 ///
 /// With $c = u \times v$: $\partial_u = 2\, v \times c$, $\partial_v = 2\, c \times u$.
+#[inline(always)]
 pub fn edge_edge_cross_squarednorm_gradient(
     ea0: &Vector3<f64>,
     ea1: &Vector3<f64>,

@@ -75,6 +75,7 @@ pub fn edge_edge_distance<D: Scalar>(
 }
 
 /// Gradient of [`edge_edge_distance`] with respect to (ea0, ea1, eb0, eb1).
+#[inline(always)]
 pub fn edge_edge_distance_gradient(
     ea0: &Vector3<f64>,
     ea1: &Vector3<f64>,

@@ -33,6 +33,7 @@ pub fn edge_edge_mollifier<D: Scalar>(
 }
 
 /// Gradient of [`edge_edge_mollifier`]: $m'(x) \nabla x$ (zero once $x \ge \epsilon_x$).
+#[inline(always)]
 pub fn edge_edge_mollifier_gradient(
     ea0: &Vector3<f64>,
     ea1: &Vector3<f64>,

@@ -41,6 +41,7 @@ const MAP: [[f64; 4]; 4] = [[1.0, 0.0, -1.0, 0.0], [0.0, 0.0, 0.0, 0.0], [-1.0, 
 
 /// Gradient of [`line_line_distance`] with respect to (ea0, ea1, eb0, eb1): $A^T g$ with $g$
 /// the point-plane gradient at (w, 0, u, v) and $A$ the map to that stencil.
+#[inline(always)]
 pub fn line_line_distance_gradient(
     ea0: &Vector3<f64>,
     ea1: &Vector3<f64>,
@@ -73,6 +74,7 @@ pub fn line_line_distance_gradient(
 
 /// $A^T g$ with $g$ the point-plane gradient at (w, 0, u, v): the general path, for the
 /// parallel fallback.
+#[inline(always)]
 fn mapped_point_plane_gradient(
     ea0: &Vector3<f64>,
     ea1: &Vector3<f64>,

@@ -29,6 +29,7 @@ pub fn point_edge_distance<D: Scalar, const DIM: usize>(
 }
 
 /// Gradient of [`point_edge_distance`] with respect to `(p, e0, e1)`; `N` must be `3 * DIM`.
+#[inline(always)]
 pub fn point_edge_distance_gradient<const DIM: usize, const N: usize>(
     p: &SVector<f64, DIM>,
     e0: &SVector<f64, DIM>,
@@ -68,6 +69,7 @@ fn resolve<D: Scalar, const DIM: usize>(
 }
 
 /// Adds the point-edge gradient at stencil vertices `vertices = [p, e0, e1]`.
+#[inline(always)]
 pub(crate) fn add_point_edge_gradient<const DIM: usize, const N: usize>(
     out: &mut SVector<f64, N>,
     p: &SVector<f64, DIM>,

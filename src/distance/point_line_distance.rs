@@ -38,6 +38,7 @@ pub fn point_line_distance<D: Scalar, const DIM: usize>(
 }
 
 /// Gradient of [`point_line_distance`] with respect to `(p, e0, e1)`; `N` must be `3 * DIM`.
+#[inline(always)]
 pub fn point_line_distance_gradient<const DIM: usize, const N: usize>(
     p: &SVector<f64, DIM>,
     e0: &SVector<f64, DIM>,
@@ -68,6 +69,7 @@ pub fn point_line_distance_hessian<const DIM: usize, const N: usize>(
 //   [[2I, -2tI], [-2tI, 2t²I]] - (2/|e|²) g gᵀ,  g = (e, q - t e).
 
 /// Adds the point-line gradient at stencil vertices `vertices = [p, e0, e1]`.
+#[inline(always)]
 pub(crate) fn add_point_line_gradient<const DIM: usize, const N: usize>(
     out: &mut SVector<f64, N>,
     p: &SVector<f64, DIM>,

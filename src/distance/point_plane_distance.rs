@@ -34,6 +34,7 @@ pub fn point_plane_distance<D: Scalar>(
 }
 
 /// Gradient of [`point_plane_distance`] with respect to `(p, t0, t1, t2)`.
+#[inline(always)]
 pub fn point_plane_distance_gradient(
     p: &Vector3<f64>,
     t0: &Vector3<f64>,
@@ -79,6 +80,7 @@ fn longest_edge(t: &[Vector3<f64>; 3]) -> [usize; 2] {
 // aa = 2(|b|² I - b bᵀ), bb = 2(|a|² I - a aᵀ), ab = 2(2 a bᵀ - (a·b) I - b aᵀ).
 
 /// Adds the point-plane gradient at stencil vertices `vertices = [p, t0, t1, t2]`.
+#[inline(always)]
 pub(crate) fn add_point_plane_gradient<const N: usize>(
     out: &mut SVector<f64, N>,
     p: &Vector3<f64>,
@@ -163,6 +165,7 @@ pub fn point_plane_distance_from_normal<D: Scalar>(
 
 /// Gradient of [`point_plane_distance_from_normal`] with respect to `p` only (the plane is
 /// fixed), as in IPC Toolkit: $2 (n \cdot (p - o)) n / \lVert n \rVert^2$.
+#[inline(always)]
 pub fn point_plane_distance_from_normal_gradient(
     p: &Vector3<f64>,
     origin: &Vector3<f64>,

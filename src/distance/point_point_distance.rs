@@ -13,6 +13,7 @@ pub fn point_point_distance<D: Scalar, const DIM: usize>(p0: &SVector<D, DIM>, p
 }
 
 /// Gradient of [`point_point_distance`] with respect to `(p0, p1)`; `N` must be `2 * DIM`.
+#[inline(always)]
 pub fn point_point_distance_gradient<const DIM: usize, const N: usize>(
     p0: &SVector<f64, DIM>,
     p1: &SVector<f64, DIM>,
@@ -35,6 +36,7 @@ pub fn point_point_distance_hessian<const DIM: usize, const N: usize>(
 }
 
 /// Adds the point-point gradient `(2 (p0 - p1), -2 (p0 - p1))` at stencil vertices `vertices`.
+#[inline(always)]
 pub(crate) fn add_point_point_gradient<const DIM: usize, const N: usize>(
     out: &mut SVector<f64, N>,
     p0: &SVector<f64, DIM>,

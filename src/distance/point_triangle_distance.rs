@@ -61,6 +61,7 @@ pub fn point_triangle_distance<D: Scalar>(
 }
 
 /// Gradient of [`point_triangle_distance`] with respect to `(p, t0, t1, t2)`.
+#[inline(always)]
 pub fn point_triangle_distance_gradient(
     p: &Vector3<f64>,
     t0: &Vector3<f64>,

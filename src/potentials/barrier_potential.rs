@@ -173,6 +173,7 @@ impl<const N: usize, C: CollisionStencil<N>> Energy<N> for BarrierCollisionEnerg
 }
 
 impl<const N: usize, C: CollisionStencil<N>> Handwritten<N> for BarrierCollisionEnergy<'_, C> {
+    #[inline(always)]
     fn gradient(&self, x: &SVector<f64, N>) -> SVector<f64, N> {
         let d = self.collision.distance(x) - self.dmin_squared;
         if d >= self.activation {
