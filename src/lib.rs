@@ -17,6 +17,7 @@ pub mod friction;
 pub mod intersections;
 pub mod linalg;
 pub mod mesh;
+mod parallel;
 pub mod potentials;
 pub mod scalar;
 pub mod sim;

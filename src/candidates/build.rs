@@ -150,6 +150,35 @@ fn build<const DIM: usize, C>(
 where
     C: Fn(usize, usize) -> bool + Sync,
 {
+    // One entry into the thread pool for the boxes' and the four lists' loops.
+    crate::parallel::in_thread_pool(|| {
+        build_in_pool::<DIM, C>(
+            vertices_t0,
+            vertices_t1,
+            edges,
+            faces,
+            codimensional,
+            inflation_radius,
+            method,
+            can_collide,
+        )
+    })
+}
+
+#[allow(clippy::too_many_arguments)]
+fn build_in_pool<const DIM: usize, C>(
+    vertices_t0: &[f64],
+    vertices_t1: Option<&[f64]>,
+    edges: &[[usize; 2]],
+    faces: &[[usize; 3]],
+    codimensional: Codimensional<'_>,
+    inflation_radius: f64,
+    method: BroadPhaseMethod,
+    can_collide: &C,
+) -> Result<Candidates>
+where
+    C: Fn(usize, usize) -> bool + Sync,
+{
     let vertex_boxes = vertex_boxes::<DIM>(vertices_t0, vertices_t1, inflation_radius)?;
     let num_vertices = vertex_boxes.len();
     let edge_boxes = edge_boxes(&vertex_boxes, edges)?;

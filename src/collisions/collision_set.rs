@@ -221,8 +221,11 @@ impl Collisions {
         options: CollisionSetOptions,
     ) -> Result<Self> {
         check_build_arguments(mesh, vertices, dhat, dmin, options)?;
-        let candidates = Candidates::build_for_checked_mesh(mesh, vertices, None, 0.5 * (dhat + dmin), method)?;
-        Self::from_candidates(&candidates, mesh, vertices, dhat, dmin, options)
+        // One entry into the thread pool for the broad and the narrow phase's loops.
+        crate::parallel::in_thread_pool(|| {
+            let candidates = Candidates::build_for_checked_mesh(mesh, vertices, None, 0.5 * (dhat + dmin), method)?;
+            Self::from_candidates(&candidates, mesh, vertices, dhat, dmin, options)
+        })
     }
 
     /// The collisions among `candidates` (of `mesh`) at `vertices`: each candidate within

@@ -218,11 +218,14 @@ impl FrictionCollisions {
             pv: collisions.pv().to_vec(),
         };
         let mut out = Self { dim, mesh_sizes, normals, ..Self::default() };
-        if dim == 2 {
-            out.build_2d(collisions, &lagged);
-        } else {
-            out.build_3d(collisions, &lagged);
-        }
+        // One entry into the thread pool for the five lists' loops.
+        crate::parallel::in_thread_pool(|| {
+            if dim == 2 {
+                out.build_2d(collisions, &lagged);
+            } else {
+                out.build_3d(collisions, &lagged);
+            }
+        });
         Ok(out)
     }
 
