@@ -257,23 +257,31 @@ impl FrictionCollisions {
                 lagged.collision::<9, _>(c, K::EdgeVertex, 3, [alpha, 0.0], basis, &[1.0, alpha - 1.0, -alpha])
             })
             .collect();
-        let (ee, ee_normals): (Vec<_>, Vec<_>) = collisions
+        // Nearly parallel pairs get no friction. They are filtered first (a cross product
+        // each), so that the friction collisions are then written in place by an indexed
+        // parallel map, not gathered from per-thread pieces and copied together.
+        self.normals.ee = collisions
             .ee()
-            .par_iter()
-            .filter_map(|c| {
+            .iter()
+            .filter(|c| {
                 let [ea0, ea1, eb0, eb1] = c.vertex_ids.map(x);
-                if edge_edge_cross_squarednorm(&ea0, &ea1, &eb0, &eb1) < c.eps_x {
-                    return None;
-                }
+                edge_edge_cross_squarednorm(&ea0, &ea1, &eb0, &eb1) >= c.eps_x
+            })
+            .copied()
+            .collect();
+        self.ee = self
+            .normals
+            .ee
+            .par_iter()
+            .map(|c| {
+                let [ea0, ea1, eb0, eb1] = c.vertex_ids.map(x);
                 let coordinates: Vector2<f64> = edge_edge_closest_point(&ea0, &ea1, &eb0, &eb1);
                 let (alpha, beta) = (coordinates[0], coordinates[1]);
                 let basis = edge_edge_tangent_basis(&ea0, &ea1, &eb0, &eb1);
                 let weights = [1.0 - alpha, alpha, beta - 1.0, -beta];
-                Some((lagged.collision::<12, _>(c, K::EdgeEdge, 3, [alpha, beta], basis, &weights), *c))
+                lagged.collision::<12, _>(c, K::EdgeEdge, 3, [alpha, beta], basis, &weights)
             })
-            .unzip();
-        self.ee = ee;
-        self.normals.ee = ee_normals;
+            .collect();
         self.fv = collisions
             .fv()
             .par_iter()
