@@ -45,6 +45,7 @@ demo: develop-release
 bench: develop-release
 	cargo bench --bench kernels --bench broad_phase
 	$(PY) python/benchmarks/run.py
+	$(PY) python/benchmarks/hot_loop.py
 	$(PY) python/benchmarks/sim.py
 	$(PY) python/benchmarks/backward.py
 	$(PY) python/benchmarks/batch.py
