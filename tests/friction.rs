@@ -799,6 +799,21 @@ fn mollifiers_and_mu_blend_equal_ipctk() {
     }
 }
 
+#[test]
+fn smooth_mu_f0_at_rest_is_smooth_mu_f0_at_zero_bit_for_bit() {
+    for mu_s in [0.0_f64, 0.1, 0.5, 1.3] {
+        for mu_k in [0.0_f64, 0.2, 0.5, 0.9] {
+            for eps_v in [1e-9_f64, 1e-3, 0.7, 3.0] {
+                assert_eq!(
+                    smooth_mu_f0_at_rest(mu_s, mu_k, eps_v).to_bits(),
+                    smooth_mu_f0(0.0_f64, mu_s, mu_k, eps_v).to_bits(),
+                    "mu_s {mu_s}, mu_k {mu_k}, eps_v {eps_v}"
+                );
+            }
+        }
+    }
+}
+
 mod tutorial {
     //! Friction collisions and the friction potential equal ipctk 1.6.1's on the tutorial
     //! bunny (squashed y *= 0.01, dhat 1e-3, kappa 100, eps_v 1e-3) with one coefficient, with

@@ -17,8 +17,8 @@ pub use smooth_friction_mollifier::{
     smooth_friction_f2_x_minus_f1_over_x3,
 };
 pub use smooth_mu::{
-    SmoothMu, SmoothMuMollifier, smooth_mu, smooth_mu_derivative, smooth_mu_f0, smooth_mu_f1, smooth_mu_f1_over_x,
-    smooth_mu_f2, smooth_mu_f2_x_minus_mu_f1_over_x3, smooth_mu_second_derivative,
+    SmoothMu, SmoothMuMollifier, smooth_mu, smooth_mu_derivative, smooth_mu_f0, smooth_mu_f0_at_rest, smooth_mu_f1,
+    smooth_mu_f1_over_x, smooth_mu_f2, smooth_mu_f2_x_minus_mu_f1_over_x3, smooth_mu_second_derivative,
 };
 
 mod edge_edge_closest_point;

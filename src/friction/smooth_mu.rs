@@ -59,11 +59,8 @@ pub fn smooth_mu_f0<D: Scalar>(y: D, mu_s: f64, mu_k: f64, eps_v: f64) -> D {
     let z = y * (1.0 / eps_v);
     let z2 = z * z;
     let f = z2 * (-z * (1.0 / 3.0) + 1.0) - 2.0 / 3.0;
-    let g = select(
-        re(z) < 0.5,
-        z2 * z2 * (-z * 0.4 + 1.0),
-        z2 * (z * (z * (z * 0.4 - 2.0) + 3.0) - 1.0) + 3.0 / 80.0,
-    ) - 7.0 / 16.0;
+    let g = select(re(z) < 0.5, z2 * z2 * (-z * 0.4 + 1.0), z2 * (z * (z * (z * 0.4 - 2.0) + 3.0) - 1.0) + 3.0 / 80.0)
+        - 7.0 / 16.0;
     select(re(y) >= eps_v, y * mu_k, (f * mu_s + g * (mu_k - mu_s) + mu_k) * eps_v)
 }
 
