@@ -152,62 +152,36 @@ where
 {
     // One entry into the thread pool for the boxes' and the four lists' loops.
     crate::parallel::in_thread_pool(|| {
-        build_in_pool::<DIM, C>(
-            vertices_t0,
-            vertices_t1,
+        let vertex_boxes = vertex_boxes::<DIM>(vertices_t0, vertices_t1, inflation_radius)?;
+        let num_vertices = vertex_boxes.len();
+        let edge_boxes = edge_boxes(&vertex_boxes, edges)?;
+        let face_boxes = if DIM == 3 {
+            face_boxes(&vertex_boxes, faces)?
+        } else {
+            // 2D collisions involve edges and vertices only; faces are checked, not boxed.
+            check_element_indices("faces", faces, num_vertices)?;
+            Vec::new()
+        };
+        let computed;
+        let (codim_vertices, codim_edges): (&[usize], &[usize]) = match codimensional {
+            Some(lists) => lists,
+            None => {
+                let codim_edges = if DIM == 3 { codimensional_edges(num_vertices, edges, faces) } else { Vec::new() };
+                computed = (codimensional_vertices(num_vertices, edges, faces), codim_edges);
+                (&computed.0, &computed.1)
+            }
+        };
+        let mesh = MeshBoxes {
+            vertex_boxes: &vertex_boxes,
+            edge_boxes: &edge_boxes,
+            face_boxes: &face_boxes,
             edges,
             faces,
-            codimensional,
-            inflation_radius,
-            method,
-            can_collide,
-        )
+            codimensional_vertices: codim_vertices,
+            codimensional_edges: codim_edges,
+        };
+        Ok(detect_candidates(&mesh, &method, can_collide))
     })
-}
-
-#[allow(clippy::too_many_arguments)]
-fn build_in_pool<const DIM: usize, C>(
-    vertices_t0: &[f64],
-    vertices_t1: Option<&[f64]>,
-    edges: &[[usize; 2]],
-    faces: &[[usize; 3]],
-    codimensional: Codimensional<'_>,
-    inflation_radius: f64,
-    method: BroadPhaseMethod,
-    can_collide: &C,
-) -> Result<Candidates>
-where
-    C: Fn(usize, usize) -> bool + Sync,
-{
-    let vertex_boxes = vertex_boxes::<DIM>(vertices_t0, vertices_t1, inflation_radius)?;
-    let num_vertices = vertex_boxes.len();
-    let edge_boxes = edge_boxes(&vertex_boxes, edges)?;
-    let face_boxes = if DIM == 3 {
-        face_boxes(&vertex_boxes, faces)?
-    } else {
-        // 2D collisions involve edges and vertices only; faces are checked, not boxed.
-        check_element_indices("faces", faces, num_vertices)?;
-        Vec::new()
-    };
-    let computed;
-    let (codim_vertices, codim_edges): (&[usize], &[usize]) = match codimensional {
-        Some(lists) => lists,
-        None => {
-            let codim_edges = if DIM == 3 { codimensional_edges(num_vertices, edges, faces) } else { Vec::new() };
-            computed = (codimensional_vertices(num_vertices, edges, faces), codim_edges);
-            (&computed.0, &computed.1)
-        }
-    };
-    let mesh = MeshBoxes {
-        vertex_boxes: &vertex_boxes,
-        edge_boxes: &edge_boxes,
-        face_boxes: &face_boxes,
-        edges,
-        faces,
-        codimensional_vertices: codim_vertices,
-        codimensional_edges: codim_edges,
-    };
-    Ok(detect_candidates(&mesh, &method, can_collide))
 }
 
 impl Candidates {
