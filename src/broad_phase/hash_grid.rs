@@ -1,11 +1,13 @@
 //! Hash grid: every box is entered in the uniform-grid cells it touches, the entries are
 //! sorted by cell, and the boxes sharing a cell are paired.
 
+use std::ops::ControlFlow;
+
 use rayon::prelude::*;
 
 use super::grid::Grid;
 use super::pairs::{JoinedBoxes, collect_pairs};
-use super::{Aabb, BoxPairs, BroadPhase};
+use super::{Aabb, BoxPairs, BroadPhase, for_each_offered};
 
 /// A uniform grid (cell size: the mean largest side of the boxes) sorted by cell number.
 #[derive(Clone, Copy, Debug, Default)]
@@ -63,22 +65,16 @@ impl BroadPhase for HashGrid {
             for p in 0..split {
                 let second = if within { p + 1 } else { split };
                 let (entry, aabb) = (cell_entries[p], &cell_boxes[p]);
-                // A chunk's verdicts (only the cell holding the intersection's lowest corner
-                // reports a pair; the boxes overlap) are gathered into a bit mask with no
-                // branch on any of them; only the offered pairs branch.
-                for start in (second..cell_ids.len()).step_by(64) {
-                    let end = (start + 64).min(cell_ids.len());
-                    let mut mask = 0_u64;
-                    for q in start..end {
-                        let offered = ((entry | cell_entries[q]) & all_axes == all_axes)
-                            & aabb.overlaps_branch_free(&cell_boxes[q]);
-                        mask |= u64::from(offered) << (q - start);
-                    }
-                    while mask != 0 {
-                        report(p, start + mask.trailing_zeros() as usize);
-                        mask &= mask - 1;
-                    }
-                }
+                // Offered: only the cell holding the intersection's lowest corner reports a
+                // pair, and the boxes overlap.
+                let _ = for_each_offered(
+                    second..cell_ids.len(),
+                    |q| ((entry | cell_entries[q]) & all_axes == all_axes) & aabb.overlaps_branch_free(&cell_boxes[q]),
+                    |q| {
+                        report(p, q);
+                        ControlFlow::<()>::Continue(())
+                    },
+                );
             }
         })
     }

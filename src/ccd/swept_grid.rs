@@ -11,13 +11,16 @@
 //! narrow phase reads them back; here the grid serves the edge-edge and the face-vertex
 //! pairs at once and no pair is stored.
 
+use std::ops::ControlFlow;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
 use super::NarrowPhaseCcd;
-use crate::broad_phase::{CellGrid, START_BITS, edge_boxes, face_boxes, lowest_common_cell, vertex_boxes};
+use crate::broad_phase::{
+    CellGrid, START_BITS, edge_boxes, face_boxes, for_each_offered, lowest_common_cell, vertex_boxes,
+};
 use crate::error::{Error, Result};
 use crate::mesh::CollisionMesh;
 
@@ -80,84 +83,90 @@ pub(crate) fn stepsize<N: NarrowPhaseCcd>(
         let vertices_start = faces_start + entries[faces_start..].partition_point(|&e| kind(e) == FACE);
         let (cell_edges, cell_faces, cell_vertices) =
             (&entries[..faces_start], &entries[faces_start..vertices_start], &entries[vertices_start..]);
-        // Each inner loop gathers a chunk's verdicts (lowest common cell, no shared vertex,
-        // boxes overlap) into a bit mask with no branch on any of them, so the loads of
-        // several elements overlap and mispredictions are paid per offered pair only.
+        // Offered (see `for_each_offered`): lowest common cell, no shared vertex, boxes
+        // overlap. A visit breaks when the step is already 0 or the narrow phase fails.
         for (p, &ep) in cell_edges.iter().enumerate() {
             let (i, [a0, a1]) = (id(ep), edges[id(ep)]);
-            for chunk in cell_edges[p + 1..].chunks(64) {
-                let mut mask = 0_u64;
-                for (k, &eq) in chunk.iter().enumerate() {
-                    let (j, [b0, b1]) = (id(eq), edges[id(eq)]);
-                    let offered = lowest_common_cell(ep, eq)
-                        & (a0 != b0)
-                        & (a0 != b1)
-                        & (a1 != b0)
-                        & (a1 != b1)
-                        & edge_boxes[i].overlaps_branch_free(&edge_boxes[j]);
-                    mask |= u64::from(offered) << k;
+            let offered = |q: usize| {
+                let eq = cell_edges[q];
+                let (j, [b0, b1]) = (id(eq), edges[id(eq)]);
+                lowest_common_cell(ep, eq)
+                    & (a0 != b0)
+                    & (a0 != b1)
+                    & (a1 != b0)
+                    & (a1 != b1)
+                    & edge_boxes[i].overlaps_branch_free(&edge_boxes[j])
+            };
+            let visited = for_each_offered(p + 1..cell_edges.len(), offered, |q| {
+                let tmax = f64::from_bits(earliest.load(Ordering::Relaxed));
+                if tmax == 0.0 {
+                    return ControlFlow::Break(Ok(()));
                 }
-                while mask != 0 {
-                    let eq = chunk[mask.trailing_zeros() as usize];
-                    mask &= mask - 1;
-                    let tmax = f64::from_bits(earliest.load(Ordering::Relaxed));
-                    if tmax == 0.0 {
-                        return Ok(());
+                let (j, [b0, b1]) = (id(cell_edges[q]), edges[id(cell_edges[q])]);
+                // In the candidates' order: the smaller edge row first.
+                let ([a0, a1], [b0, b1]) = if i < j { ([a0, a1], [b0, b1]) } else { ([b0, b1], [a0, a1]) };
+                let (x0, x1) = (|v| point(vertices_t0, v), |v| point(vertices_t1, v));
+                match narrow_phase.edge_edge_ccd(
+                    &x0(a0),
+                    &x0(a1),
+                    &x0(b0),
+                    &x0(b1),
+                    &x1(a0),
+                    &x1(a1),
+                    &x1(b0),
+                    &x1(b1),
+                    min_distance,
+                    tmax,
+                ) {
+                    Ok(toi) => {
+                        report(toi);
+                        ControlFlow::Continue(())
                     }
-                    let (j, [b0, b1]) = (id(eq), edges[id(eq)]);
-                    // In the candidates' order: the smaller edge row first.
-                    let ([a0, a1], [b0, b1]) = if i < j { ([a0, a1], [b0, b1]) } else { ([b0, b1], [a0, a1]) };
-                    let (x0, x1) = (|v| point(vertices_t0, v), |v| point(vertices_t1, v));
-                    report(narrow_phase.edge_edge_ccd(
-                        &x0(a0),
-                        &x0(a1),
-                        &x0(b0),
-                        &x0(b1),
-                        &x1(a0),
-                        &x1(a1),
-                        &x1(b0),
-                        &x1(b1),
-                        min_distance,
-                        tmax,
-                    )?);
+                    Err(error) => ControlFlow::Break(Err(error)),
                 }
+            });
+            if let ControlFlow::Break(result) = visited {
+                return result;
             }
         }
         for &ef in cell_faces {
             let (face_id, face) = (id(ef), faces[id(ef)]);
-            for chunk in cell_vertices.chunks(64) {
-                let mut mask = 0_u64;
-                for (k, &ev) in chunk.iter().enumerate() {
-                    let vertex_id = id(ev);
-                    let offered = lowest_common_cell(ef, ev)
-                        & (face[0] != vertex_id)
-                        & (face[1] != vertex_id)
-                        & (face[2] != vertex_id)
-                        & face_boxes[face_id].overlaps_branch_free(&vertex_boxes[vertex_id]);
-                    mask |= u64::from(offered) << k;
+            let offered = |k: usize| {
+                let (ev, vertex_id) = (cell_vertices[k], id(cell_vertices[k]));
+                lowest_common_cell(ef, ev)
+                    & (face[0] != vertex_id)
+                    & (face[1] != vertex_id)
+                    & (face[2] != vertex_id)
+                    & face_boxes[face_id].overlaps_branch_free(&vertex_boxes[vertex_id])
+            };
+            let visited = for_each_offered(0..cell_vertices.len(), offered, |k| {
+                let tmax = f64::from_bits(earliest.load(Ordering::Relaxed));
+                if tmax == 0.0 {
+                    return ControlFlow::Break(Ok(()));
                 }
-                while mask != 0 {
-                    let v = id(chunk[mask.trailing_zeros() as usize]);
-                    mask &= mask - 1;
-                    let tmax = f64::from_bits(earliest.load(Ordering::Relaxed));
-                    if tmax == 0.0 {
-                        return Ok(());
+                let (v, [f0, f1, f2]) = (id(cell_vertices[k]), face);
+                let (x0, x1) = (|v| point(vertices_t0, v), |v| point(vertices_t1, v));
+                match narrow_phase.point_triangle_ccd(
+                    &x0(v),
+                    &x0(f0),
+                    &x0(f1),
+                    &x0(f2),
+                    &x1(v),
+                    &x1(f0),
+                    &x1(f1),
+                    &x1(f2),
+                    min_distance,
+                    tmax,
+                ) {
+                    Ok(toi) => {
+                        report(toi);
+                        ControlFlow::Continue(())
                     }
-                    let [f0, f1, f2] = face;
-                    let (x0, x1) = (|v| point(vertices_t0, v), |v| point(vertices_t1, v));
-                    report(narrow_phase.point_triangle_ccd(
-                        &x0(v),
-                        &x0(f0),
-                        &x0(f1),
-                        &x0(f2),
-                        &x1(v),
-                        &x1(f0),
-                        &x1(f1),
-                        &x1(f2),
-                        min_distance,
-                        tmax,
-                    )?);
+                    Err(error) => ControlFlow::Break(Err(error)),
                 }
+            });
+            if let ControlFlow::Break(result) = visited {
+                return result;
             }
         }
         Ok::<(), Error>(())

@@ -14,9 +14,11 @@
 //! compact copy of each face's box (`f32`) and corners: the loads of several faces overlap,
 //! and the one branch, on a mask of a chunk's verdicts, is almost never taken.
 
+use std::ops::ControlFlow;
+
 use rayon::prelude::*;
 
-use crate::broad_phase::{Aabb, CellGrid, START_BITS, lowest_common_cell};
+use crate::broad_phase::{Aabb, CellGrid, START_BITS, for_each_offered, lowest_common_cell};
 
 /// The exact box of a set of points.
 #[inline]
@@ -126,28 +128,22 @@ impl FaceGrid {
                 if hit {
                     return;
                 }
-                // A chunk's verdicts are gathered into a bit mask first: no branch waits on
-                // a face's data (so the loads of several faces overlap), and the one branch
-                // on the mask is almost never taken.
-                for chunk in self.grid.cell_entries(key).chunks(64) {
-                    let mut mask = 0_u64;
-                    for (k, &entry) in chunk.iter().enumerate() {
-                        let face = &self.faces[(entry >> START_BITS) as usize];
-                        let shares_vertex = face.corners.iter().fold(false, |s, &v| s | (v == a) | (v == b));
-                        let offered = lowest_common_cell(entry, edge_starts)
-                            & face.bounds.face_overlaps(&bounds)
-                            & !shares_vertex;
-                        mask |= u64::from(offered) << k;
+                // Offered (see `for_each_offered`): lowest common cell, the boxes in f32
+                // overlap, no shared vertex; the visit is almost never made.
+                let entries = self.grid.cell_entries(key);
+                let offered = |k: usize| {
+                    let face = &self.faces[(entries[k] >> START_BITS) as usize];
+                    let shares_vertex = face.corners.iter().fold(false, |s, &v| s | (v == a) | (v == b));
+                    lowest_common_cell(entries[k], edge_starts) & face.bounds.face_overlaps(&bounds) & !shares_vertex
+                };
+                let visited = for_each_offered(0..entries.len(), offered, |k| {
+                    if accept(e, (entries[k] >> START_BITS) as usize) {
+                        ControlFlow::Break(())
+                    } else {
+                        ControlFlow::Continue(())
                     }
-                    while mask != 0 {
-                        let entry = chunk[mask.trailing_zeros() as usize];
-                        if accept(e, (entry >> START_BITS) as usize) {
-                            hit = true;
-                            return;
-                        }
-                        mask &= mask - 1;
-                    }
-                }
+                });
+                hit = visited.is_break();
             });
             hit
         })
