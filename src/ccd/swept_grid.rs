@@ -65,10 +65,15 @@ pub(crate) fn stepsize<N: NarrowPhaseCcd>(
     // Non-negative f64 order equals the order of their bit patterns as u64, so the earliest
     // time is kept with an atomic fetch_min on the bits.
     let earliest = AtomicU64::new(1.0_f64.to_bits());
-    let report = |toi: Option<f64>| {
-        if let Some(toi) = toi {
-            earliest.fetch_min(toi.max(0.0).to_bits(), Ordering::Relaxed);
+    // A narrow-phase result: its time of impact kept, or its error stopping the search.
+    let report = |toi: Result<Option<f64>>| match toi {
+        Ok(toi) => {
+            if let Some(toi) = toi {
+                earliest.fetch_min(toi.max(0.0).to_bits(), Ordering::Relaxed);
+            }
+            ControlFlow::Continue(())
         }
+        Err(error) => ControlFlow::Break(Err(error)),
     };
     // The mesh's rows index its vertices (checked when the mesh and the boxes were built) and
     // both arrays fit the mesh (checked by the caller), so the points are read directly, in
@@ -106,7 +111,7 @@ pub(crate) fn stepsize<N: NarrowPhaseCcd>(
                 // In the candidates' order: the smaller edge row first.
                 let ([a0, a1], [b0, b1]) = if i < j { ([a0, a1], [b0, b1]) } else { ([b0, b1], [a0, a1]) };
                 let (x0, x1) = (|v| point(vertices_t0, v), |v| point(vertices_t1, v));
-                match narrow_phase.edge_edge_ccd(
+                report(narrow_phase.edge_edge_ccd(
                     &x0(a0),
                     &x0(a1),
                     &x0(b0),
@@ -117,13 +122,7 @@ pub(crate) fn stepsize<N: NarrowPhaseCcd>(
                     &x1(b1),
                     min_distance,
                     tmax,
-                ) {
-                    Ok(toi) => {
-                        report(toi);
-                        ControlFlow::Continue(())
-                    }
-                    Err(error) => ControlFlow::Break(Err(error)),
-                }
+                ))
             });
             if let ControlFlow::Break(result) = visited {
                 return result;
@@ -146,7 +145,7 @@ pub(crate) fn stepsize<N: NarrowPhaseCcd>(
                 }
                 let (v, [f0, f1, f2]) = (id(cell_vertices[k]), face);
                 let (x0, x1) = (|v| point(vertices_t0, v), |v| point(vertices_t1, v));
-                match narrow_phase.point_triangle_ccd(
+                report(narrow_phase.point_triangle_ccd(
                     &x0(v),
                     &x0(f0),
                     &x0(f1),
@@ -157,13 +156,7 @@ pub(crate) fn stepsize<N: NarrowPhaseCcd>(
                     &x1(f2),
                     min_distance,
                     tmax,
-                ) {
-                    Ok(toi) => {
-                        report(toi);
-                        ControlFlow::Continue(())
-                    }
-                    Err(error) => ControlFlow::Break(Err(error)),
-                }
+                ))
             });
             if let ControlFlow::Break(result) = visited {
                 return result;
