@@ -20,10 +20,10 @@ impl<const DIM: usize> Grid<DIM> {
     /// A grid over `boxes` whose cell size is [`CELL_SIZE_FACTOR`] times the mean over boxes of
     /// their largest side.
     ///
-    /// The cell size is doubled until linear cell numbers fit in `key_bits` bits, and while
+    /// The cell size is doubled until the grid has at most `max_cells` cells, and while
     /// boxes would cover more than 32 cells each on average, so a few huge boxes among tiny
     /// ones cannot exhaust memory.
-    pub fn fit(boxes: JoinedBoxes<'_, DIM>, key_bits: u32) -> Self {
+    pub fn fit(boxes: JoinedBoxes<'_, DIM>, max_cells: u64) -> Self {
         let num_boxes = boxes.len();
         let all = || boxes.first.par_iter().chain(boxes.second.par_iter());
         let domain = all().copied().reduce_with(|a, b| a.union(&b)).unwrap_or(Aabb::from_point([0.0; DIM]));
@@ -42,7 +42,7 @@ impl<const DIM: usize> Grid<DIM> {
                 .dims
                 .iter()
                 .try_fold(1_u64, |total, &d| total.checked_mul(d))
-                .is_some_and(|total| key_bits >= 64 || total <= 1 << key_bits);
+                .is_some_and(|total| total <= max_cells);
             if fits {
                 let cells: u64 = all().map(|aabb| grid.cell_count(aabb)).reduce(|| 0, u64::saturating_add);
                 if cells <= budget || grid.dims.iter().all(|&d| d == 1) {
@@ -60,6 +60,16 @@ impl<const DIM: usize> Grid<DIM> {
             if cells >= 0.0 { (cells as u64).saturating_add(1) } else { 1 }
         });
         Self { origin, inverse_cell_size, dims }
+    }
+
+    /// The number of cells.
+    pub fn num_cells(&self) -> u64 {
+        self.dims.iter().product()
+    }
+
+    /// The grid's lowest corner.
+    pub fn origin(&self) -> [f64; DIM] {
+        self.origin
     }
 
     /// The cell coordinate of `x` on `axis`, clamped into the grid; monotone in `x`.

@@ -21,7 +21,8 @@ pub use aabb::{Aabb, edge_boxes, face_boxes, vertex_boxes};
 pub use brute_force::BruteForce;
 pub use bvh::Bvh;
 pub use hash_grid::HashGrid;
-pub(crate) use offered::for_each_offered;
+pub(crate) use offered::{for_each_in_masks, for_each_offered, mask_of_verdicts};
+pub(crate) use pairs::sort_pairs;
 pub use spatial_hash::SpatialHash;
 pub use sweep_and_prune::SweepAndPrune;
 pub use sweep_and_tiniest_queue::SweepAndTiniestQueue;
@@ -59,6 +60,17 @@ pub trait BroadPhase {
     fn overlapping_pairs<const DIM: usize, F>(&self, pairs: BoxPairs<'_, DIM>, keep: &F) -> Vec<[usize; 2]>
     where
         F: Fn(usize, usize) -> bool + Sync;
+
+    /// [`Self::overlapping_pairs`] in lexicographic order.
+    fn sorted_overlapping_pairs<const DIM: usize, F>(&self, pairs: BoxPairs<'_, DIM>, keep: &F) -> Vec<[usize; 2]>
+    where
+        F: Fn(usize, usize) -> bool + Sync,
+    {
+        let num_first = match pairs {
+            BoxPairs::Within(boxes) | BoxPairs::Between(boxes, _) => boxes.len(),
+        };
+        sort_pairs(self.overlapping_pairs(pairs, keep), num_first)
+    }
 }
 
 /// The broad-phase method to run (IPC Toolkit's `BroadPhaseMethod`); all give the same pairs.
@@ -106,6 +118,22 @@ impl BroadPhase for BroadPhaseMethod {
             BroadPhaseMethod::Bvh => Bvh.overlapping_pairs(pairs, keep),
             BroadPhaseMethod::SweepAndPrune => SweepAndPrune.overlapping_pairs(pairs, keep),
             BroadPhaseMethod::SweepAndTiniestQueue => SweepAndTiniestQueue.overlapping_pairs(pairs, keep),
+        }
+    }
+
+    fn sorted_overlapping_pairs<const DIM: usize, F>(&self, pairs: BoxPairs<'_, DIM>, keep: &F) -> Vec<[usize; 2]>
+    where
+        F: Fn(usize, usize) -> bool + Sync,
+    {
+        match self {
+            // Sorted as found.
+            BroadPhaseMethod::HashGrid if !pairs.has_no_pairs() => HashGrid.sorted_overlapping_pairs(pairs, keep),
+            _ => {
+                let num_first = match pairs {
+                    BoxPairs::Within(boxes) | BoxPairs::Between(boxes, _) => boxes.len(),
+                };
+                sort_pairs(self.overlapping_pairs(pairs, keep), num_first)
+            }
         }
     }
 }

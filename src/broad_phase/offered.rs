@@ -13,14 +13,26 @@ use std::ops::{ControlFlow, Range};
 pub(crate) fn for_each_offered<B>(
     range: Range<usize>,
     offered: impl Fn(usize) -> bool,
+    visit: impl FnMut(usize) -> ControlFlow<B>,
+) -> ControlFlow<B> {
+    for_each_in_masks(
+        range,
+        |chunk| chunk.clone().fold(0_u64, |mask, k| mask | (u64::from(offered(k)) << (k - chunk.start))),
+        visit,
+    )
+}
+
+/// [`for_each_offered`] with the verdicts of each chunk of at most 64 indices given as one
+/// mask by `chunk_mask` (bit `k - chunk.start` for index `k`), for tests that compute a whole
+/// chunk's verdicts together.
+#[inline(always)]
+pub(crate) fn for_each_in_masks<B>(
+    range: Range<usize>,
+    chunk_mask: impl Fn(Range<usize>) -> u64,
     mut visit: impl FnMut(usize) -> ControlFlow<B>,
 ) -> ControlFlow<B> {
     for start in range.clone().step_by(64) {
-        let end = (start + 64).min(range.end);
-        let mut mask = 0_u64;
-        for k in start..end {
-            mask |= u64::from(offered(k)) << (k - start);
-        }
+        let mut mask = chunk_mask(start..(start + 64).min(range.end));
         while mask != 0 {
             if let ControlFlow::Break(b) = visit(start + mask.trailing_zeros() as usize) {
                 return ControlFlow::Break(b);
@@ -29,6 +41,16 @@ pub(crate) fn for_each_offered<B>(
         }
     }
     ControlFlow::Continue(())
+}
+
+/// The mask of up to 64 verdicts given as bytes 0 or 1: bit `k` for `verdicts[k]`.
+#[inline(always)]
+pub(crate) fn mask_of_verdicts(verdicts: &[u8; 64]) -> u64 {
+    verdicts.chunks_exact(8).enumerate().fold(0, |mask, (word, bytes)| {
+        let bytes = u64::from_le_bytes(bytes.try_into().expect("eight bytes"));
+        // Byte k (0 or 1) lands on bit 56 + k of the product, with no carries between them.
+        mask | ((bytes.wrapping_mul(0x0102_0408_1020_4080) >> 56) << (8 * word))
+    })
 }
 
 #[cfg(test)]
@@ -53,5 +75,17 @@ mod tests {
         assert_eq!(stopped, ControlFlow::Break(127));
         assert_eq!(seen, (5..=127).filter(|&k| offered(k)).collect::<Vec<_>>());
         assert_eq!(for_each_offered(7..7, |_| true, |_| ControlFlow::Break(())), ControlFlow::Continue(()));
+    }
+
+    #[test]
+    fn the_mask_of_verdicts_has_a_bit_for_every_byte_set() {
+        let mut verdicts = [0_u8; 64];
+        for k in [0, 1, 7, 8, 30, 55, 56, 63] {
+            verdicts[k] = 1;
+        }
+        let expected = [0, 1, 7, 8, 30, 55, 56, 63].iter().fold(0_u64, |m, &k| m | (1 << k));
+        assert_eq!(mask_of_verdicts(&verdicts), expected);
+        assert_eq!(mask_of_verdicts(&[1; 64]), u64::MAX);
+        assert_eq!(mask_of_verdicts(&[0; 64]), 0);
     }
 }

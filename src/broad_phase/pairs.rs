@@ -40,6 +40,26 @@ where
     pairs
 }
 
+/// The pairs in lexicographic order, by a counting sort on the first index (below
+/// `num_first`) and a sort of each first index's few second indices: much faster than a
+/// comparison sort of the whole list.
+pub(crate) fn sort_pairs(pairs: Vec<[usize; 2]>, num_first: usize) -> Vec<[usize; 2]> {
+    let mut starts = vec![0_usize; num_first + 1];
+    for pair in &pairs {
+        starts[pair[0] + 1] += 1;
+    }
+    for k in 1..starts.len() {
+        starts[k] += starts[k - 1];
+    }
+    let mut sorted = vec![[0, 0]; pairs.len()];
+    for pair in pairs {
+        sorted[starts[pair[0]]] = pair;
+        starts[pair[0]] += 1;
+    }
+    sorted.par_chunk_by_mut(|a, b| a[0] == b[0]).for_each(|run| run.sort_unstable());
+    sorted
+}
+
 /// [`collect_pairs_with`] for tasks that need no scratch state.
 pub(crate) fn collect_pairs<T>(num_tasks: usize, min_tasks_per_job: usize, task: T) -> Vec<[usize; 2]>
 where

@@ -24,26 +24,6 @@ pub(crate) struct MeshBoxes<'a, const DIM: usize> {
     pub codimensional_edges: &'a [usize],
 }
 
-/// The pairs in lexicographic order, by a counting sort on the first index (below
-/// `num_first`) and a sort of each first index's few second indices: much faster than a
-/// comparison sort of the whole list.
-fn sorted_pairs(pairs: Vec<[usize; 2]>, num_first: usize) -> Vec<[usize; 2]> {
-    let mut starts = vec![0_usize; num_first + 1];
-    for pair in &pairs {
-        starts[pair[0] + 1] += 1;
-    }
-    for k in 1..starts.len() {
-        starts[k] += starts[k - 1];
-    }
-    let mut sorted = vec![[0, 0]; pairs.len()];
-    for pair in pairs {
-        sorted[starts[pair[0]]] = pair;
-        starts[pair[0]] += 1;
-    }
-    sorted.par_chunk_by_mut(|a, b| a[0] == b[0]).for_each(|run| run.sort_unstable());
-    sorted
-}
-
 /// The boxes of the listed elements, in list order.
 fn gather<const DIM: usize>(boxes: &[Aabb<DIM>], ids: &[usize]) -> Vec<Aabb<DIM>> {
     ids.par_iter().map(|&id| boxes[id]).collect()
@@ -71,9 +51,10 @@ where
     let codim_vertices = mesh.codimensional_vertices;
     if codim_vertices.len() > 1 {
         let boxes = gather(mesh.vertex_boxes, codim_vertices);
-        let candidates_vv = method
-            .overlapping_pairs(BoxPairs::Within(&boxes), &|p, q| can_collide(codim_vertices[p], codim_vertices[q]));
-        candidates.vv = sorted_pairs(candidates_vv, boxes.len())
+        let candidates_vv = method.sorted_overlapping_pairs(BoxPairs::Within(&boxes), &|p, q| {
+            can_collide(codim_vertices[p], codim_vertices[q])
+        });
+        candidates.vv = candidates_vv
             .into_iter()
             .map(|[p, q]| VertexVertexCandidate { vertex0_id: codim_vertices[p], vertex1_id: codim_vertices[q] })
             .collect();
@@ -84,26 +65,25 @@ where
         vertex_id != a && vertex_id != b && (can_collide(vertex_id, a) || can_collide(vertex_id, b))
     };
     if DIM == 2 {
-        let pairs = method.overlapping_pairs(BoxPairs::Between(mesh.edge_boxes, mesh.vertex_boxes), &edge_vertex_keep);
-        candidates.ev = sorted_pairs(pairs, edges.len())
-            .into_iter()
-            .map(|[edge_id, vertex_id]| EdgeVertexCandidate { edge_id, vertex_id })
-            .collect();
+        let pairs =
+            method.sorted_overlapping_pairs(BoxPairs::Between(mesh.edge_boxes, mesh.vertex_boxes), &edge_vertex_keep);
+        candidates.ev =
+            pairs.into_iter().map(|[edge_id, vertex_id]| EdgeVertexCandidate { edge_id, vertex_id }).collect();
     } else {
         let codim_edges = mesh.codimensional_edges;
         if !codim_edges.is_empty() && !codim_vertices.is_empty() {
             let edge_boxes = gather(mesh.edge_boxes, codim_edges);
             let vertex_boxes = gather(mesh.vertex_boxes, codim_vertices);
-            let pairs = method.overlapping_pairs(BoxPairs::Between(&edge_boxes, &vertex_boxes), &|p, q| {
+            let pairs = method.sorted_overlapping_pairs(BoxPairs::Between(&edge_boxes, &vertex_boxes), &|p, q| {
                 edge_vertex_keep(codim_edges[p], codim_vertices[q])
             });
-            candidates.ev = sorted_pairs(pairs, codim_edges.len())
+            candidates.ev = pairs
                 .into_iter()
                 .map(|[p, q]| EdgeVertexCandidate { edge_id: codim_edges[p], vertex_id: codim_vertices[q] })
                 .collect();
         }
 
-        let pairs = method.overlapping_pairs(BoxPairs::Within(mesh.edge_boxes), &|i, j| {
+        let pairs = method.sorted_overlapping_pairs(BoxPairs::Within(mesh.edge_boxes), &|i, j| {
             let ([a0, a1], [b0, b1]) = (edges[i], edges[j]);
             a0 != b0
                 && a0 != b1
@@ -111,20 +91,18 @@ where
                 && a1 != b1
                 && (can_collide(a0, b0) || can_collide(a0, b1) || can_collide(a1, b0) || can_collide(a1, b1))
         });
-        candidates.ee = sorted_pairs(pairs, edges.len())
-            .into_iter()
-            .map(|[edge0_id, edge1_id]| EdgeEdgeCandidate { edge0_id, edge1_id })
-            .collect();
+        candidates.ee =
+            pairs.into_iter().map(|[edge0_id, edge1_id]| EdgeEdgeCandidate { edge0_id, edge1_id }).collect();
 
-        let pairs =
-            method.overlapping_pairs(BoxPairs::Between(mesh.face_boxes, mesh.vertex_boxes), &|face_id, vertex_id| {
+        let pairs = method.sorted_overlapping_pairs(
+            BoxPairs::Between(mesh.face_boxes, mesh.vertex_boxes),
+            &|face_id, vertex_id| {
                 let face: [usize; 3] = faces[face_id];
                 !face.contains(&vertex_id) && face.iter().any(|&f| can_collide(vertex_id, f))
-            });
-        candidates.fv = sorted_pairs(pairs, faces.len())
-            .into_iter()
-            .map(|[face_id, vertex_id]| FaceVertexCandidate { face_id, vertex_id })
-            .collect();
+            },
+        );
+        candidates.fv =
+            pairs.into_iter().map(|[face_id, vertex_id]| FaceVertexCandidate { face_id, vertex_id }).collect();
     }
     // The pairs become candidates in place (`into_iter().map().collect()` reuses the buffer:
     // a candidate is two ids, as a pair), not in a fresh vector whose pages would all fault.
