@@ -455,13 +455,30 @@ fn box_pairs_of_every_method_equal_brute_force_on_random_and_degenerate_boxes() 
         .collect();
     let mut huge_and_tiny = random_boxes(&mut rng, 300, 0.001);
     huge_and_tiny.push(Aabb::new([-10.0; 3], [10.0; 3]));
-    let sets =
-        [random_boxes(&mut rng, 400, 0.05), random_boxes(&mut rng, 300, 0.3), same_point, lattice, huge_and_tiny];
+    // Far from the origin, at coordinates no f32 holds: boxes touching exactly, and boxes one
+    // f64 ulp apart (the grid's f32 prefilter passes both, the exact test must split them).
+    let ulp_apart: Vec<Aabb<3>> = (0..60)
+        .map(|k| {
+            let x = 12345.678901 + 0.001 * (k / 2) as f64;
+            let (min, max) =
+                if k % 2 == 0 { (x - 0.0005, x) } else { (if k % 4 == 1 { x } else { x.next_up() }, x + 0.0005) };
+            Aabb::new([min, -3.3e4 + 1e-9 * k as f64, 7.1], [max, -3.3e4 + 1e-9 * k as f64 + 1e-3, 7.2])
+        })
+        .collect();
+    let sets = [
+        random_boxes(&mut rng, 400, 0.05),
+        random_boxes(&mut rng, 300, 0.3),
+        same_point,
+        lattice,
+        huge_and_tiny,
+        ulp_apart,
+    ];
     let keep = |i: usize, j: usize| !(i * 7 + j).is_multiple_of(5);
     for first in &sets {
         let reference = sorted(BroadPhaseMethod::BruteForce.overlapping_pairs(BoxPairs::Within(first), &keep));
         for method in BroadPhaseMethod::ALL {
             assert_eq!(sorted(method.overlapping_pairs(BoxPairs::Within(first), &keep)), reference, "{method:?}");
+            assert_eq!(method.sorted_overlapping_pairs(BoxPairs::Within(first), &keep), reference, "{method:?}");
         }
         for second in &sets {
             let reference =
@@ -469,6 +486,8 @@ fn box_pairs_of_every_method_equal_brute_force_on_random_and_degenerate_boxes() 
             for method in BroadPhaseMethod::ALL {
                 let pairs = sorted(method.overlapping_pairs(BoxPairs::Between(first, second), &keep));
                 assert_eq!(pairs, reference, "{method:?}");
+                let pairs = method.sorted_overlapping_pairs(BoxPairs::Between(first, second), &keep);
+                assert_eq!(pairs, reference, "{method:?}, sorted");
             }
         }
     }
