@@ -106,7 +106,7 @@ where
 {
     // The packed entries hold ids and entry counts in u32.
     let Some(cells) = SortedCells::new(JoinedBoxes { first, second }, second) else {
-        return sort_pairs(SweepAndPrune.overlapping_pairs(BoxPairs::Between(first, second), keep), first.len());
+        return SweepAndPrune.sorted_overlapping_pairs(BoxPairs::Between(first, second), keep);
     };
     let all_axes = (1_u32 << DIM) - 1;
     collect_pairs(first.len(), 64, |i, out| {

@@ -40,6 +40,13 @@ pub enum BoxPairs<'a, const DIM: usize> {
 }
 
 impl<const DIM: usize> BoxPairs<'_, DIM> {
+    /// The number of boxes the pairs' first indices range over.
+    pub fn num_first(&self) -> usize {
+        match self {
+            BoxPairs::Within(boxes) | BoxPairs::Between(boxes, _) => boxes.len(),
+        }
+    }
+
     /// Whether no pair can exist (fewer than two boxes, or an empty side).
     pub fn has_no_pairs(&self) -> bool {
         match self {
@@ -66,10 +73,7 @@ pub trait BroadPhase {
     where
         F: Fn(usize, usize) -> bool + Sync,
     {
-        let num_first = match pairs {
-            BoxPairs::Within(boxes) | BoxPairs::Between(boxes, _) => boxes.len(),
-        };
-        sort_pairs(self.overlapping_pairs(pairs, keep), num_first)
+        sort_pairs(self.overlapping_pairs(pairs, keep), pairs.num_first())
     }
 }
 
@@ -128,12 +132,7 @@ impl BroadPhase for BroadPhaseMethod {
         match self {
             // Sorted as found.
             BroadPhaseMethod::HashGrid if !pairs.has_no_pairs() => HashGrid.sorted_overlapping_pairs(pairs, keep),
-            _ => {
-                let num_first = match pairs {
-                    BoxPairs::Within(boxes) | BoxPairs::Between(boxes, _) => boxes.len(),
-                };
-                sort_pairs(self.overlapping_pairs(pairs, keep), num_first)
-            }
+            _ => sort_pairs(self.overlapping_pairs(pairs, keep), pairs.num_first()),
         }
     }
 }
