@@ -133,29 +133,21 @@ where
     })
 }
 
-/// A box as `f32` lanes relative to the grid's origin, rounded outwards.
+/// A box as `f32` lanes relative to the grid's origin.
 struct Lanes<const DIM: usize> {
     lower: [f32; DIM],
     upper: [f32; DIM],
 }
 
 impl<const DIM: usize> Lanes<DIM> {
-    /// `aabb - origin` in `f32`, the minimum rounded down and the maximum up. Both steps are
-    /// monotone, so boxes overlapping in `f64` overlap in these lanes too: the lanes' test
-    /// only discards pairs, the exact test decides.
+    /// `aabb - origin` rounded to `f32`. Both roundings are monotone, so boxes overlapping in
+    /// `f64` overlap in these lanes too: the lanes' test only discards pairs, the exact test
+    /// decides.
     #[inline]
     fn new(aabb: &Aabb<DIM>, origin: [f64; DIM]) -> Self {
-        let down = |x: f64| {
-            let r = x as f32;
-            if f64::from(r) > x { r.next_down() } else { r }
-        };
-        let up = |x: f64| {
-            let r = x as f32;
-            if f64::from(r) < x { r.next_up() } else { r }
-        };
         Self {
-            lower: std::array::from_fn(|axis| down(aabb.min[axis] - origin[axis])),
-            upper: std::array::from_fn(|axis| up(aabb.max[axis] - origin[axis])),
+            lower: std::array::from_fn(|axis| (aabb.min[axis] - origin[axis]) as f32),
+            upper: std::array::from_fn(|axis| (aabb.max[axis] - origin[axis]) as f32),
         }
     }
 }
