@@ -14,6 +14,8 @@ pub(crate) struct Grid<const DIM: usize> {
     origin: [f64; DIM],
     inverse_cell_size: f64,
     dims: [u64; DIM],
+    /// The highest cell coordinate per axis, as the signed integer `cell` clamps to.
+    last: [i64; DIM],
 }
 
 impl<const DIM: usize> Grid<DIM> {
@@ -59,7 +61,8 @@ impl<const DIM: usize> Grid<DIM> {
             let cells = extent[axis] * inverse_cell_size;
             if cells >= 0.0 { (cells as u64).saturating_add(1) } else { 1 }
         });
-        Self { origin, inverse_cell_size, dims }
+        let last = dims.map(|d: u64| i64::try_from(d - 1).unwrap_or(i64::MAX));
+        Self { origin, inverse_cell_size, dims, last }
     }
 
     /// The number of cells.
@@ -75,9 +78,10 @@ impl<const DIM: usize> Grid<DIM> {
     /// The cell coordinate of `x` on `axis`, clamped into the grid; monotone in `x`.
     #[inline]
     fn cell(&self, x: f64, axis: usize) -> u64 {
-        // Truncation is the floor for the positive values; `floor` itself is a libm call.
-        let cell = (x - self.origin[axis]) * self.inverse_cell_size;
-        if cell > 0.0 { (cell as u64).min(self.dims[axis] - 1) } else { 0 }
+        // Truncation is the floor for the positive values (`floor` itself is a libm call); the
+        // saturating conversion to a signed integer is a few instructions, to u64 many more.
+        let cell = ((x - self.origin[axis]) * self.inverse_cell_size) as i64;
+        cell.clamp(0, self.last[axis]) as u64
     }
 
     /// The lowest and highest cell coordinates the box touches.

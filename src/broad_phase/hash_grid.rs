@@ -1,31 +1,27 @@
-//! Hash grid: boxes are sorted into the cells of a uniform grid they touch. Pairs within one
-//! set are tested cell by cell; between two sets, the second set is in the grid and every
-//! box of the first, in id order, tests the boxes of its cells, so those pairs come out
-//! sorted.
+//! Hash grid: boxes are sorted into the cells of a uniform grid they touch, and every query
+//! box, in id order, tests the boxes of its cells, so the pairs come out sorted. Between two
+//! sets the second set is in the grid and the first queries it; within one set, every box is
+//! in the grid and tests the boxes after its own entry in each of its cells.
 
-use std::ops::{ControlFlow, Range};
+use std::ops::Range;
 
 use rayon::prelude::*;
 
 use super::grid::Grid;
 use super::pairs::{JoinedBoxes, collect_pairs};
-use super::{
-    Aabb, BoxPairs, BroadPhase, SweepAndPrune, for_each_in_masks, for_each_offered, mask_of_verdicts, sort_pairs,
-};
+use super::{Aabb, BoxPairs, BroadPhase, SweepAndPrune, mask_of_verdicts};
 
 /// A uniform grid (cell size: twice the mean largest side of the boxes).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct HashGrid;
 
 impl BroadPhase for HashGrid {
+    /// The pairs are sorted as found, so this is [`Self::sorted_overlapping_pairs`].
     fn overlapping_pairs<const DIM: usize, F>(&self, pairs: BoxPairs<'_, DIM>, keep: &F) -> Vec<[usize; 2]>
     where
         F: Fn(usize, usize) -> bool + Sync,
     {
-        match pairs {
-            BoxPairs::Within(boxes) => pairs_within(boxes, keep),
-            BoxPairs::Between(first, second) => sorted_pairs_between(first, second, keep),
-        }
+        self.sorted_overlapping_pairs(pairs, keep)
     }
 
     fn sorted_overlapping_pairs<const DIM: usize, F>(&self, pairs: BoxPairs<'_, DIM>, keep: &F) -> Vec<[usize; 2]>
@@ -33,68 +29,39 @@ impl BroadPhase for HashGrid {
         F: Fn(usize, usize) -> bool + Sync,
     {
         match pairs {
-            BoxPairs::Within(boxes) => sort_pairs(pairs_within(boxes, keep), boxes.len()),
+            BoxPairs::Within(boxes) => sorted_pairs_within(boxes, keep),
             BoxPairs::Between(first, second) => sorted_pairs_between(first, second, keep),
         }
     }
 }
 
-/// The overlapping pairs `[i, j]`, `i < j`, of `boxes` that `keep` accepts, cell by cell.
-fn pairs_within<const DIM: usize, F>(boxes: &[Aabb<DIM>], keep: &F) -> Vec<[usize; 2]>
+/// The overlapping pairs `[i, j]`, `i < j`, of `boxes` that `keep` accepts, sorted: all boxes
+/// are entered in the grid, and each box in turn tests the entries after its own in each of
+/// its cells (a cell's entries ascend by id, so those are the boxes of higher id).
+fn sorted_pairs_within<const DIM: usize, F>(boxes: &[Aabb<DIM>], keep: &F) -> Vec<[usize; 2]>
 where
     F: Fn(usize, usize) -> bool + Sync,
 {
-    let boxes = JoinedBoxes { first: boxes, second: &[] };
-    // Entries are packed as cell number (high bits), box id, and the box's start bits in
-    // the cell (low DIM bits, see `Grid::for_each_cell`) in one u64, so one integer sort
-    // orders them by cell and, within a cell, by id.
-    let id_bits = usize::BITS - boxes.len().leading_zeros();
-    let low_bits = id_bits + DIM as u32;
-    let grid = Grid::fit(boxes, 1 << (64 - low_bits));
-    let all_axes = (1_u64 << DIM) - 1;
-    let mut entries: Vec<u64> = (0..boxes.len())
-        .into_par_iter()
-        .with_min_len(256)
-        .fold(Vec::new, |mut entries, id| {
-            grid.for_each_cell(boxes.get(id), |key, starts| {
-                entries.push((key << low_bits) | ((id as u64) << DIM) | starts)
-            });
-            entries
-        })
-        .flatten_iter()
-        .collect();
-    entries.par_sort_unstable();
-    let mut run_starts: Vec<usize> = (0..entries.len())
-        .into_par_iter()
-        .filter(|&k| k == 0 || entries[k] >> low_bits != entries[k - 1] >> low_bits)
-        .collect();
-    run_starts.push(entries.len());
-    // The boxes in entry order, so each cell's pair tests read contiguous memory.
-    let ids: Vec<usize> = entries.par_iter().map(|&entry| ((entry >> DIM) & ((1 << id_bits) - 1)) as usize).collect();
-    let cell_boxes: Vec<Aabb<DIM>> = ids.par_iter().map(|&id| *boxes.get(id)).collect();
-    collect_pairs(run_starts.len() - 1, 1, |run, out| {
-        let range = run_starts[run]..run_starts[run + 1];
-        let cell_entries = &entries[range.clone()];
-        let (cell_ids, cell_boxes) = (&ids[range.clone()], &cell_boxes[range]);
-        let mut report = |p: usize, q: usize| {
-            let (i, j) = (cell_ids[p], cell_ids[q]);
-            if keep(i, j) {
-                out.push([i, j]);
-            }
-        };
-        for p in 0..cell_ids.len() {
-            let (entry, aabb) = (cell_entries[p], &cell_boxes[p]);
-            // Offered: only the cell holding the intersection's lowest corner reports a
-            // pair, and the boxes overlap.
-            let _ = for_each_offered(
-                p + 1..cell_ids.len(),
-                |q| ((entry | cell_entries[q]) & all_axes == all_axes) & aabb.overlaps_branch_free(&cell_boxes[q]),
-                |q| {
-                    report(p, q);
-                    ControlFlow::<()>::Continue(())
-                },
-            );
-        }
+    let Some(cells) = SortedCells::new(JoinedBoxes { first: boxes, second: &[] }, boxes, true) else {
+        return SweepAndPrune.sorted_overlapping_pairs(BoxPairs::Within(boxes), keep);
+    };
+    collect_pairs(boxes.len(), 64, |i, out| {
+        let group = out.len();
+        let mut own_entries = cells.entries_of(i);
+        cells.for_each_offered(
+            &boxes[i],
+            |key| {
+                let own = own_entries.next().expect("one entry per cell the box touches");
+                own + 1..cells.cell(key).end
+            },
+            |j, sure| {
+                if (sure || boxes[i].overlaps(&boxes[j])) && keep(i, j) {
+                    out.push([i, j]);
+                }
+            },
+        );
+        // One box's pairs, found cell by cell, in order of the partner.
+        out[group..].sort_unstable();
     })
 }
 
@@ -104,31 +71,20 @@ fn sorted_pairs_between<const DIM: usize, F>(first: &[Aabb<DIM>], second: &[Aabb
 where
     F: Fn(usize, usize) -> bool + Sync,
 {
-    // The packed entries hold ids and entry counts in u32.
-    let Some(cells) = SortedCells::new(JoinedBoxes { first, second }, second) else {
+    let Some(cells) = SortedCells::new(JoinedBoxes { first, second }, second, false) else {
         return SweepAndPrune.sorted_overlapping_pairs(BoxPairs::Between(first, second), keep);
     };
-    let all_axes = (1_u32 << DIM) - 1;
     collect_pairs(first.len(), 64, |i, out| {
-        let query = &first[i];
-        let lanes = Lanes::new(query, cells.grid.origin());
         let group = out.len();
-        cells.grid.for_each_cell(query, |key, query_starts| {
-            // Entries the pair must start in on the axes where the query does not.
-            let need = all_axes & !(query_starts as u32);
-            let _ = for_each_in_masks(
-                cells.cell(key as usize),
-                |chunk| cells.offered(chunk, &lanes, need),
-                |k| {
-                    let j = cells.ids[k] as usize;
-                    if query.overlaps(&second[j]) && keep(i, j) {
-                        out.push([i, j]);
-                    }
-                    ControlFlow::<()>::Continue(())
-                },
-            );
-        });
-        // One query's pairs, found cell by cell, in order of the partner.
+        cells.for_each_offered(
+            &first[i],
+            |key| cells.cell(key),
+            |j, sure| {
+                if (sure || first[i].overlaps(&second[j])) && keep(i, j) {
+                    out.push([i, j]);
+                }
+            },
+        );
         out[group..].sort_unstable();
     })
 }
@@ -140,36 +96,46 @@ struct Lanes<const DIM: usize> {
 }
 
 impl<const DIM: usize> Lanes<DIM> {
-    /// `aabb - origin` rounded to `f32`. Both roundings are monotone, so boxes overlapping in
-    /// `f64` overlap in these lanes too: the lanes' test only discards pairs, the exact test
-    /// decides.
     #[inline]
     fn new(aabb: &Aabb<DIM>, origin: [f64; DIM]) -> Self {
         Self {
-            lower: std::array::from_fn(|axis| (aabb.min[axis] - origin[axis]) as f32),
-            upper: std::array::from_fn(|axis| (aabb.max[axis] - origin[axis]) as f32),
+            lower: std::array::from_fn(|axis| lane(aabb.min[axis], origin[axis])),
+            upper: std::array::from_fn(|axis| lane(aabb.max[axis], origin[axis])),
         }
     }
 }
 
+/// `x - origin` rounded to `f32`. Both roundings are monotone, so boxes overlapping in `f64`
+/// overlap in these lanes too, and boxes whose lanes overlap strictly overlap in `f64`.
+#[inline(always)]
+fn lane(x: f64, origin: f64) -> f32 {
+    (x - origin) as f32
+}
+
 /// The target boxes entered in every cell they touch, sorted by cell and, within a cell, by
-/// id; per entry the id, the start bits of [`Grid::for_each_cell`] and the box as `f32`
-/// lanes ([`Lanes::new`]), each in its own array so a cell's tests read contiguous
+/// id; per entry the id with the start bits of [`Grid::for_each_cell`], and the box as `f32`
+/// lanes ([`lane`]) in one array per bound and axis, so a cell's tests read contiguous
 /// memory and the compiler can test several entries at once.
 struct SortedCells<const DIM: usize> {
     grid: Grid<DIM>,
     /// `cell_starts[c]..cell_starts[c + 1]` are cell `c`'s entries.
     cell_starts: Vec<u32>,
-    ids: Vec<u32>,
-    starts: Vec<u32>,
+    /// Per entry `id << DIM | starts`: the target's id and its start bits in the cell.
+    entries: Vec<u32>,
     lower: [Vec<f32>; DIM],
     upper: [Vec<f32>; DIM],
+    /// When the targets are queried against themselves: target `i`'s entries, in the order
+    /// [`Grid::for_each_cell`] visits its cells, are
+    /// `own_entries[entries_start[i]..entries_start[i + 1]]`.
+    entries_start: Vec<u32>,
+    own_entries: Vec<u32>,
 }
 
 impl<const DIM: usize> SortedCells<DIM> {
-    /// The grid fitted to `boxes` (both sides) holding `targets`; `None` when the ids or
-    /// entry counts would not fit in `u32`.
-    fn new(boxes: JoinedBoxes<'_, DIM>, targets: &[Aabb<DIM>]) -> Option<Self> {
+    /// The grid fitted to `boxes` (both sides) holding `targets`, recording where each
+    /// target's entries are if `record_own_entries`; `None` when the ids or entry counts
+    /// would not fit in `u32`.
+    fn new(boxes: JoinedBoxes<'_, DIM>, targets: &[Aabb<DIM>], record_own_entries: bool) -> Option<Self> {
         if boxes.len() >= 1 << 26 {
             return None;
         }
@@ -185,28 +151,43 @@ impl<const DIM: usize> SortedCells<DIM> {
             total += u64::from(*start);
             *start = u32::try_from(total).ok()?;
         }
-        // Counting sort: ids in order, so each cell's ids ascend.
+        // Counting sort of the packed entries alone (one array written out of order, so the
+        // cells' write positions stay in cache): ids in order, so each cell's ids ascend.
         let mut cursor = cell_starts.clone();
         let total = total as usize;
-        let mut ids = vec![0_u32; total];
-        let mut starts = vec![0_u32; total];
-        let mut lower: [Vec<f32>; DIM] = std::array::from_fn(|_| vec![0.0; total]);
-        let mut upper: [Vec<f32>; DIM] = std::array::from_fn(|_| vec![0.0; total]);
+        let mut entries = vec![0_u32; total];
+        let (mut entries_start, mut own_entries) = (Vec::new(), Vec::new());
+        if record_own_entries {
+            entries_start.reserve_exact(targets.len() + 1);
+            own_entries.reserve_exact(total);
+        }
         for (id, aabb) in targets.iter().enumerate() {
-            let lanes = Lanes::new(aabb, grid.origin());
+            if record_own_entries {
+                entries_start.push(own_entries.len() as u32);
+            }
             grid.for_each_cell(aabb, |key, bits| {
                 let slot = &mut cursor[key as usize];
                 let k = *slot as usize;
                 *slot += 1;
-                ids[k] = id as u32;
-                starts[k] = bits as u32;
-                for axis in 0..DIM {
-                    lower[axis][k] = lanes.lower[axis];
-                    upper[axis][k] = lanes.upper[axis];
+                if record_own_entries {
+                    own_entries.push(k as u32);
                 }
+                entries[k] = ((id as u32) << DIM) | bits as u32;
             });
         }
-        Some(Self { grid, cell_starts, ids, starts, lower, upper })
+        if record_own_entries {
+            entries_start.push(own_entries.len() as u32);
+        }
+        // Then the lanes, written in entry order.
+        let origin = grid.origin();
+        let target = |entry: u32| &targets[(entry >> DIM) as usize];
+        let lower = std::array::from_fn(|axis| {
+            entries.par_iter().map(|&entry| lane(target(entry).min[axis], origin[axis])).collect()
+        });
+        let upper = std::array::from_fn(|axis| {
+            entries.par_iter().map(|&entry| lane(target(entry).max[axis], origin[axis])).collect()
+        });
+        Some(Self { grid, cell_starts, entries, lower, upper, entries_start, own_entries })
     }
 
     /// The entries of cell `key`.
@@ -215,23 +196,63 @@ impl<const DIM: usize> SortedCells<DIM> {
         self.cell_starts[key] as usize..self.cell_starts[key + 1] as usize
     }
 
-    /// The mask of the entries of `chunk` (at most 64) offered to the query with `lanes`:
+    /// Target `i`'s entries, one per cell it touches, in the order [`Grid::for_each_cell`]
+    /// visits them (recorded only when the grid was built to query its own targets).
+    fn entries_of(&self, i: usize) -> impl Iterator<Item = usize> + '_ {
+        let range = self.entries_start[i] as usize..self.entries_start[i + 1] as usize;
+        self.own_entries[range].iter().map(|&k| k as usize)
+    }
+
+    /// `visit(j, sure)` for every target `j` whose entry, among `entries(key)` of each cell
+    /// `key` the query touches, is offered to it ([`Self::offered`]): every overlapping pair
+    /// exactly once, and, where `sure` is false, a few more the caller's exact test must
+    /// discard.
+    #[inline]
+    fn for_each_offered(
+        &self,
+        query: &Aabb<DIM>,
+        mut entries: impl FnMut(usize) -> Range<usize>,
+        mut visit: impl FnMut(usize, bool),
+    ) {
+        let lanes = Lanes::new(query, self.grid.origin());
+        let all_axes = (1_u32 << DIM) - 1;
+        self.grid.for_each_cell(query, |key, query_starts| {
+            // Entries the pair must start in on the axes where the query does not.
+            let need = all_axes & !(query_starts as u32);
+            let range = entries(key as usize);
+            for start in range.clone().step_by(64) {
+                let (mut offered, sure) = self.offered(start..(start + 64).min(range.end), &lanes, need);
+                while offered != 0 {
+                    let t = offered.trailing_zeros();
+                    visit((self.entries[start + t as usize] >> DIM) as usize, (sure >> t) & 1 == 1);
+                    offered &= offered - 1;
+                }
+            }
+        });
+    }
+
+    /// The masks of the entries of `chunk` (at most 64) offered to the query with `lanes`:
     /// those starting in this cell on the axes of `need` (so the cell holds the lowest corner
     /// of the boxes' intersection, see [`Grid::for_each_cell`]) whose lanes overlap the
-    /// query's. Every comparison is made, over slices of the chunk's length, so the loop
+    /// query's; and of those whose lanes overlap with room to spare, strictly on every axis,
+    /// so that the boxes surely overlap (see [`lane`]: `f32(a) < f32(b)` implies `a < b`). Every comparison is made, over slices of the chunk's length, so the loop
     /// tests several entries at once.
     #[inline(always)]
-    fn offered(&self, chunk: Range<usize>, lanes: &Lanes<DIM>, need: u32) -> u64 {
-        let starts = &self.starts[chunk.clone()];
+    fn offered(&self, chunk: Range<usize>, lanes: &Lanes<DIM>, need: u32) -> (u64, u64) {
+        let starts = &self.entries[chunk.clone()];
         let lower: [&[f32]; DIM] = std::array::from_fn(|axis| &self.lower[axis][chunk.clone()]);
         let upper: [&[f32]; DIM] = std::array::from_fn(|axis| &self.upper[axis][chunk.clone()]);
-        let mut verdicts = [0_u8; 64];
-        for (t, verdict) in verdicts.iter_mut().enumerate().take(starts.len()) {
-            let offered = (0..DIM).fold(starts[t] & need == need, |all, axis| {
-                all & (lower[axis][t] <= lanes.upper[axis]) & (lanes.lower[axis] <= upper[axis][t])
-            });
-            *verdict = u8::from(offered);
+        let (mut offered, mut sure) = ([0_u8; 64], [0_u8; 64]);
+        for t in 0..starts.len() {
+            let (mut overlap, mut strict) = (starts[t] & need == need, true);
+            for axis in 0..DIM {
+                let (low, high) = (lower[axis][t], upper[axis][t]);
+                overlap &= (low <= lanes.upper[axis]) & (lanes.lower[axis] <= high);
+                strict &= (low < lanes.upper[axis]) & (lanes.lower[axis] < high);
+            }
+            offered[t] = u8::from(overlap);
+            sure[t] = u8::from(overlap & strict);
         }
-        mask_of_verdicts(&verdicts)
+        (mask_of_verdicts(&offered), mask_of_verdicts(&sure))
     }
 }

@@ -21,7 +21,7 @@ pub use aabb::{Aabb, edge_boxes, face_boxes, vertex_boxes};
 pub use brute_force::BruteForce;
 pub use bvh::Bvh;
 pub use hash_grid::HashGrid;
-pub(crate) use offered::{for_each_in_masks, for_each_offered, mask_of_verdicts};
+pub(crate) use offered::{for_each_offered, mask_of_verdicts};
 pub(crate) use pairs::sort_pairs;
 pub use spatial_hash::SpatialHash;
 pub use sweep_and_prune::SweepAndPrune;

@@ -13,26 +13,11 @@ use std::ops::{ControlFlow, Range};
 pub(crate) fn for_each_offered<B>(
     range: Range<usize>,
     offered: impl Fn(usize) -> bool,
-    visit: impl FnMut(usize) -> ControlFlow<B>,
-) -> ControlFlow<B> {
-    for_each_in_masks(
-        range,
-        |chunk| chunk.clone().fold(0_u64, |mask, k| mask | (u64::from(offered(k)) << (k - chunk.start))),
-        visit,
-    )
-}
-
-/// [`for_each_offered`] with the verdicts of each chunk of at most 64 indices given as one
-/// mask by `chunk_mask` (bit `k - chunk.start` for index `k`), for tests that compute a whole
-/// chunk's verdicts together.
-#[inline(always)]
-pub(crate) fn for_each_in_masks<B>(
-    range: Range<usize>,
-    chunk_mask: impl Fn(Range<usize>) -> u64,
     mut visit: impl FnMut(usize) -> ControlFlow<B>,
 ) -> ControlFlow<B> {
     for start in range.clone().step_by(64) {
-        let mut mask = chunk_mask(start..(start + 64).min(range.end));
+        let chunk = start..(start + 64).min(range.end);
+        let mut mask = chunk.clone().fold(0_u64, |mask, k| mask | (u64::from(offered(k)) << (k - start)));
         while mask != 0 {
             if let ControlFlow::Break(b) = visit(start + mask.trailing_zeros() as usize) {
                 return ControlFlow::Break(b);

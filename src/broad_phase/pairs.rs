@@ -74,8 +74,7 @@ pub(crate) fn overlaps_except<const DIM: usize>(a: &Aabb<DIM>, b: &Aabb<DIM>, sk
     (0..DIM).all(|axis| axis == skip_axis || (a.min[axis] <= b.max[axis] && b.min[axis] <= a.max[axis]))
 }
 
-/// The two sides of a query as one indexable set: ids below `first.len()` are the first set's,
-/// the rest the second's shifted by `first.len()` (for `Within` the second side is empty).
+/// The two sides of a query as one set of boxes (for `Within` the second side is empty).
 #[derive(Clone, Copy)]
 pub(crate) struct JoinedBoxes<'a, const DIM: usize> {
     pub first: &'a [Aabb<DIM>],
@@ -93,10 +92,5 @@ impl<'a, const DIM: usize> JoinedBoxes<'a, DIM> {
     #[inline]
     pub fn len(&self) -> usize {
         self.first.len() + self.second.len()
-    }
-
-    #[inline]
-    pub fn get(&self, id: usize) -> &'a Aabb<DIM> {
-        if id < self.first.len() { &self.first[id] } else { &self.second[id - self.first.len()] }
     }
 }
