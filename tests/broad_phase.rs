@@ -465,6 +465,12 @@ fn box_pairs_of_every_method_equal_brute_force_on_random_and_degenerate_boxes() 
             Aabb::new([min, -3.3e4 + 1e-9 * k as f64, 7.1], [max, -3.3e4 + 1e-9 * k as f64 + 1e-3, 7.2])
         })
         .collect();
+    // Two clusters far apart fill little of their bounding box: the hash grid keeps its cells
+    // small and gives slots to the occupied ones only.
+    let mut far_apart = random_boxes(&mut rng, 300, 0.02);
+    for aabb in &mut far_apart[150..] {
+        *aabb = Aabb::new(aabb.min.map(|x| x + 1000.0), aabb.max.map(|x| x + 1000.0));
+    }
     let sets = [
         random_boxes(&mut rng, 400, 0.05),
         random_boxes(&mut rng, 300, 0.3),
@@ -472,6 +478,7 @@ fn box_pairs_of_every_method_equal_brute_force_on_random_and_degenerate_boxes() 
         lattice,
         huge_and_tiny,
         ulp_apart,
+        far_apart,
     ];
     let keep = |i: usize, j: usize| !(i * 7 + j).is_multiple_of(5);
     for first in &sets {

@@ -112,14 +112,28 @@ fn lane(x: f64, origin: f64) -> f32 {
     (x - origin) as f32
 }
 
+/// The slot of cell `key` in [`SortedCells::cell_starts`]: the cell's number when every cell
+/// has one (`occupied` is `None`), else its place among the `occupied` cells, if there.
+#[inline]
+fn slot_of(occupied: Option<&[u64]>, key: u64) -> Option<usize> {
+    match occupied {
+        Some(keys) => keys.binary_search(&key).ok(),
+        None => Some(key as usize),
+    }
+}
+
 /// The target boxes entered in every cell they touch, sorted by cell and, within a cell, by
 /// id; per entry the id with the start bits of [`Grid::for_each_cell`], and the box as `f32`
 /// lanes ([`lane`]) in one array per bound and axis, so a cell's tests read contiguous
 /// memory and the compiler can test several entries at once.
 struct SortedCells<const DIM: usize> {
     grid: Grid<DIM>,
-    /// `cell_starts[c]..cell_starts[c + 1]` are cell `c`'s entries.
+    /// Where the cells' entries start: `cell_starts[c]..cell_starts[c + 1]` are the entries
+    /// of the cell in slot `c` (see [`slot_of`]).
     cell_starts: Vec<u32>,
+    /// `None` when every cell of the grid has a slot (its number); else the numbers of the
+    /// cells some target touches, ascending, each cell's slot being its place here.
+    occupied: Option<Vec<u64>>,
     /// Per entry `id << DIM | starts`: the target's id and its start bits in the cell.
     entries: Vec<u32>,
     lower: [Vec<f32>; DIM],
@@ -139,12 +153,34 @@ impl<const DIM: usize> SortedCells<DIM> {
         if boxes.len() >= 1 << 26 {
             return None;
         }
-        // A dense array of cell starts: at most a few cells per box.
-        let grid = Grid::fit(boxes, 4 * boxes.len() as u64 + 1024);
-        let num_cells = usize::try_from(grid.num_cells()).ok()?;
-        let mut cell_starts = vec![0_u32; num_cells + 1];
+        let grid = Grid::fit(boxes, u64::MAX);
+        // A slot for every cell when they are at most a few per box; else (the boxes fill
+        // little of their bounding box, as two objects far apart) for the cells the targets
+        // touch only, found by a binary search, so the cells keep their size.
+        let occupied = if grid.num_cells() <= 4 * boxes.len() as u64 + 1024 {
+            None
+        } else {
+            let mut keys: Vec<u64> = targets
+                .par_iter()
+                .with_min_len(256)
+                .fold(Vec::new, |mut keys, aabb| {
+                    grid.for_each_cell(aabb, |key, _| keys.push(key));
+                    keys
+                })
+                .flatten_iter()
+                .collect();
+            keys.par_sort_unstable();
+            keys.dedup();
+            Some(keys)
+        };
+        let num_slots = match &occupied {
+            Some(keys) => keys.len(),
+            None => usize::try_from(grid.num_cells()).ok()?,
+        };
+        let slot = |key: u64| slot_of(occupied.as_deref(), key).expect("a target's cell has a slot");
+        let mut cell_starts = vec![0_u32; num_slots + 1];
         for aabb in targets {
-            grid.for_each_cell(aabb, |key, _| cell_starts[key as usize + 1] += 1);
+            grid.for_each_cell(aabb, |key, _| cell_starts[slot(key) + 1] += 1);
         }
         let mut total = 0_u64;
         for start in &mut cell_starts {
@@ -166,9 +202,9 @@ impl<const DIM: usize> SortedCells<DIM> {
                 entries_start.push(own_entries.len() as u32);
             }
             grid.for_each_cell(aabb, |key, bits| {
-                let slot = &mut cursor[key as usize];
-                let k = *slot as usize;
-                *slot += 1;
+                let next = &mut cursor[slot(key)];
+                let k = *next as usize;
+                *next += 1;
                 if record_own_entries {
                     own_entries.push(k as u32);
                 }
@@ -187,13 +223,16 @@ impl<const DIM: usize> SortedCells<DIM> {
         let upper = std::array::from_fn(|axis| {
             entries.par_iter().map(|&entry| lane(target(entry).max[axis], origin[axis])).collect()
         });
-        Some(Self { grid, cell_starts, entries, lower, upper, entries_start, own_entries })
+        Some(Self { grid, cell_starts, occupied, entries, lower, upper, entries_start, own_entries })
     }
 
     /// The entries of cell `key`.
     #[inline]
-    fn cell(&self, key: usize) -> Range<usize> {
-        self.cell_starts[key] as usize..self.cell_starts[key + 1] as usize
+    fn cell(&self, key: u64) -> Range<usize> {
+        match slot_of(self.occupied.as_deref(), key) {
+            Some(c) => self.cell_starts[c] as usize..self.cell_starts[c + 1] as usize,
+            None => 0..0,
+        }
     }
 
     /// Target `i`'s entries, one per cell it touches, in the order [`Grid::for_each_cell`]
@@ -211,7 +250,7 @@ impl<const DIM: usize> SortedCells<DIM> {
     fn for_each_offered(
         &self,
         query: &Aabb<DIM>,
-        mut entries: impl FnMut(usize) -> Range<usize>,
+        mut entries: impl FnMut(u64) -> Range<usize>,
         mut visit: impl FnMut(usize, bool),
     ) {
         let lanes = Lanes::new(query, self.grid.origin());
@@ -219,7 +258,7 @@ impl<const DIM: usize> SortedCells<DIM> {
         self.grid.for_each_cell(query, |key, query_starts| {
             // Entries the pair must start in on the axes where the query does not.
             let need = all_axes & !(query_starts as u32);
-            let range = entries(key as usize);
+            let range = entries(key);
             for start in range.clone().step_by(64) {
                 let (mut offered, sure) = self.offered(start..(start + 64).min(range.end), &lanes, need);
                 while offered != 0 {
