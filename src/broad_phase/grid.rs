@@ -22,10 +22,10 @@ impl<const DIM: usize> Grid<DIM> {
     /// A grid over `boxes` whose cell size is [`CELL_SIZE_FACTOR`] times the mean over boxes of
     /// their largest side.
     ///
-    /// The cell size is doubled until the grid has at most `max_cells` cells, and while
-    /// boxes would cover more than 32 cells each on average, so a few huge boxes among tiny
-    /// ones cannot exhaust memory.
-    pub fn fit(boxes: JoinedBoxes<'_, DIM>, max_cells: u64) -> Self {
+    /// The cell size is doubled until the number of cells fits in a `u64`, and while boxes
+    /// would cover more than 32 cells each on average, so a few huge boxes among tiny ones
+    /// cannot exhaust memory.
+    pub fn fit(boxes: JoinedBoxes<'_, DIM>) -> Self {
         let num_boxes = boxes.len();
         let all = || boxes.first.par_iter().chain(boxes.second.par_iter());
         let domain = all().copied().reduce_with(|a, b| a.union(&b)).unwrap_or(Aabb::from_point([0.0; DIM]));
@@ -40,11 +40,7 @@ impl<const DIM: usize> Grid<DIM> {
         let budget = 32 * num_boxes as u64 + 1024;
         loop {
             let grid = Self::with_cell_size(domain.min, extent, cell_size);
-            let fits = grid
-                .dims
-                .iter()
-                .try_fold(1_u64, |total, &d| total.checked_mul(d))
-                .is_some_and(|total| total <= max_cells);
+            let fits = grid.dims.iter().try_fold(1_u64, |total, &d| total.checked_mul(d)).is_some();
             if fits {
                 let cells: u64 = all().map(|aabb| grid.cell_count(aabb)).reduce(|| 0, u64::saturating_add);
                 if cells <= budget || grid.dims.iter().all(|&d| d == 1) {

@@ -28,65 +28,37 @@ impl BroadPhase for HashGrid {
     where
         F: Fn(usize, usize) -> bool + Sync,
     {
-        match pairs {
-            BoxPairs::Within(boxes) => sorted_pairs_within(boxes, keep),
-            BoxPairs::Between(first, second) => sorted_pairs_between(first, second, keep),
-        }
+        let (queries, targets, within) = match pairs {
+            BoxPairs::Within(boxes) => (boxes, boxes, true),
+            BoxPairs::Between(first, second) => (first, second, false),
+        };
+        let Some(cells) = SortedCells::new(JoinedBoxes::new(pairs), targets, within) else {
+            return SweepAndPrune.sorted_overlapping_pairs(pairs, keep);
+        };
+        collect_pairs(queries.len(), 64, |i, out| {
+            let group = out.len();
+            // Within one set, only the entries after the query's own: a cell's entries ascend
+            // by id, so those are the boxes of higher id.
+            let mut own_entries = within.then(|| cells.entries_of(i));
+            cells.for_each_offered(
+                &queries[i],
+                |key| {
+                    let cell = cells.cell(key);
+                    match &mut own_entries {
+                        Some(own) => own.next().expect("one entry per cell the box touches") + 1..cell.end,
+                        None => cell,
+                    }
+                },
+                |j, sure| {
+                    if (sure || queries[i].overlaps(&targets[j])) && keep(i, j) {
+                        out.push([i, j]);
+                    }
+                },
+            );
+            // One query's pairs, found cell by cell, in order of the partner.
+            out[group..].sort_unstable();
+        })
     }
-}
-
-/// The overlapping pairs `[i, j]`, `i < j`, of `boxes` that `keep` accepts, sorted: all boxes
-/// are entered in the grid, and each box in turn tests the entries after its own in each of
-/// its cells (a cell's entries ascend by id, so those are the boxes of higher id).
-fn sorted_pairs_within<const DIM: usize, F>(boxes: &[Aabb<DIM>], keep: &F) -> Vec<[usize; 2]>
-where
-    F: Fn(usize, usize) -> bool + Sync,
-{
-    let Some(cells) = SortedCells::new(JoinedBoxes { first: boxes, second: &[] }, boxes, true) else {
-        return SweepAndPrune.sorted_overlapping_pairs(BoxPairs::Within(boxes), keep);
-    };
-    collect_pairs(boxes.len(), 64, |i, out| {
-        let group = out.len();
-        let mut own_entries = cells.entries_of(i);
-        cells.for_each_offered(
-            &boxes[i],
-            |key| {
-                let own = own_entries.next().expect("one entry per cell the box touches");
-                own + 1..cells.cell(key).end
-            },
-            |j, sure| {
-                if (sure || boxes[i].overlaps(&boxes[j])) && keep(i, j) {
-                    out.push([i, j]);
-                }
-            },
-        );
-        // One box's pairs, found cell by cell, in order of the partner.
-        out[group..].sort_unstable();
-    })
-}
-
-/// The overlapping pairs `[i, j]` of `first[i]` and `second[j]` that `keep` accepts, sorted:
-/// `second` is entered in the grid, and each box of `first` in turn tests its cells' boxes.
-fn sorted_pairs_between<const DIM: usize, F>(first: &[Aabb<DIM>], second: &[Aabb<DIM>], keep: &F) -> Vec<[usize; 2]>
-where
-    F: Fn(usize, usize) -> bool + Sync,
-{
-    let Some(cells) = SortedCells::new(JoinedBoxes { first, second }, second, false) else {
-        return SweepAndPrune.sorted_overlapping_pairs(BoxPairs::Between(first, second), keep);
-    };
-    collect_pairs(first.len(), 64, |i, out| {
-        let group = out.len();
-        cells.for_each_offered(
-            &first[i],
-            |key| cells.cell(key),
-            |j, sure| {
-                if (sure || first[i].overlaps(&second[j])) && keep(i, j) {
-                    out.push([i, j]);
-                }
-            },
-        );
-        out[group..].sort_unstable();
-    })
 }
 
 /// A box as `f32` lanes relative to the grid's origin.
@@ -153,7 +125,7 @@ impl<const DIM: usize> SortedCells<DIM> {
         if boxes.len() >= 1 << 26 {
             return None;
         }
-        let grid = Grid::fit(boxes, u64::MAX);
+        let grid = Grid::fit(boxes);
         // A slot for every cell when they are at most a few per box; else (the boxes fill
         // little of their bounding box, as two objects far apart) for the cells the targets
         // touch only, found by a binary search, so the cells keep their size.
@@ -274,8 +246,9 @@ impl<const DIM: usize> SortedCells<DIM> {
     /// those starting in this cell on the axes of `need` (so the cell holds the lowest corner
     /// of the boxes' intersection, see [`Grid::for_each_cell`]) whose lanes overlap the
     /// query's; and of those whose lanes overlap with room to spare, strictly on every axis,
-    /// so that the boxes surely overlap (see [`lane`]: `f32(a) < f32(b)` implies `a < b`). Every comparison is made, over slices of the chunk's length, so the loop
-    /// tests several entries at once.
+    /// so that the boxes surely overlap (see [`lane`]: `f32(a) < f32(b)` implies `a < b`).
+    /// Every comparison is made, over slices of the chunk's length, so the loop tests several
+    /// entries at once.
     #[inline(always)]
     fn offered(&self, chunk: Range<usize>, lanes: &Lanes<DIM>, need: u32) -> (u64, u64) {
         let starts = &self.entries[chunk.clone()];

@@ -26,7 +26,7 @@ impl BroadPhase for SpatialHash {
             BoxPairs::Within(boxes) => (boxes, boxes, true),
             BoxPairs::Between(first, second) => (first, second, false),
         };
-        let grid = Grid::fit(JoinedBoxes::new(pairs), u64::MAX);
+        let grid = Grid::fit(JoinedBoxes::new(pairs));
         let all_axes = (1_u64 << DIM) - 1;
         // Each entry: the cell number, and the box id with its start bits in that cell (see
         // `Grid::for_each_cell`) in the low DIM bits.
