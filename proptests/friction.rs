@@ -82,7 +82,15 @@ proptest! {
     }
 
     #[test]
-    fn mu_blend_and_mu_mollifier_derivatives(eps_v in eps_v(), ratio in ratio(), mu_s in 0.0f64..1.0, mu_k in 0.0f64..1.0) {
+    fn mu_blend_and_mu_mollifier_derivatives(
+        eps_v in eps_v(),
+        ratio in ratio(),
+        mu_s in 0.0f64..1.0,
+        mu_k in 0.0f64..1.0,
+        equal in any::<bool>(),
+    ) {
+        // Equal coefficients take a shortcut (no blend): tested as often as distinct ones.
+        let mu_k = if equal { mu_s } else { mu_k };
         let y = ratio * eps_v;
         // μ is piecewise quadratic: central differences are exact up to roundoff, so step wide.
         check_mollifier(&SmoothMu { mu_s, mu_k, eps_v }, y, eps_v, 1.0, 0.1 * gap_to_kink(y, eps_v))?;
@@ -400,7 +408,9 @@ mod energy {
             eps_v in (-5.0f64..0.0).prop_map(|e| 10f64.powf(e)),
             mu_s in 0.0f64..1.0,
             mu_k in 0.0f64..1.0,
+            equal in any::<bool>(),
         ) {
+            let mu_k = if equal { mu_s } else { mu_k };
             // Differences need the kinks (y = eps_v / 2, eps_v) out of reach of the step.
             let fd = ratio != 0.0;
             let c3 = collision(&x, 3, mu_s, mu_k);

@@ -60,10 +60,15 @@ pub trait Stencil: Sync + Send {
 /// [`Stencil::gather`] with `DIM` coordinates per vertex (`ids.len() == N / DIM`).
 #[inline(always)]
 fn gather_fixed<const N: usize, const DIM: usize>(ids: &[usize], vertices: &[f64]) -> SVector<f64, N> {
+    // A loop of constant length (ids.len() is N / DIM) writing entry by entry, so that the
+    // vector can live in registers: a slice copy, or a loop as long as `ids`, keeps it on the
+    // stack, written in 16- and 8-byte pieces that the wider loads after cannot forward from.
     let mut x = SVector::<f64, N>::zeros();
-    for (k, &v) in ids.iter().enumerate().take(N / DIM) {
-        let from: &[f64; DIM] = vertices[v * DIM..][..DIM].try_into().expect("DIM entries");
-        x.as_mut_slice()[k * DIM..][..DIM].copy_from_slice(from);
+    for k in 0..N / DIM {
+        let from: &[f64; DIM] = vertices[ids[k] * DIM..][..DIM].try_into().expect("DIM entries");
+        for (d, &value) in from.iter().enumerate() {
+            x[k * DIM + d] = value;
+        }
     }
     x
 }

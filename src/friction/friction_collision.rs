@@ -4,7 +4,7 @@
 use nalgebra::{SMatrix, SVector};
 
 use crate::collisions::Stencil;
-use crate::scalar::{Energy, Handwritten, Scalar, constant, re, select};
+use crate::scalar::{Energy, Handwritten, Scalar, constant, re};
 
 use super::smooth_mu::{smooth_mu_f0, smooth_mu_f0_at_rest, smooth_mu_f1_over_x, smooth_mu_f2};
 
@@ -196,9 +196,13 @@ impl<const N: usize> Energy<N> for FrictionCollisionEnergy<'_> {
         let s = u0 * u0 + u1 * u1;
         // At rest: μf₀(y) = μf₀(0) + μ_s y² / ε_v + O(y³), written in s = y² so that no square
         // root of 0 is differentiated; the dropped terms have zero value, gradient and Hessian.
-        // Both forms computed, then picked (see `select`).
-        let at_rest = s * (c.mu_s / self.eps_v) + smooth_mu_f0_at_rest(c.mu_s, c.mu_k, self.eps_v);
-        let f0 = select(re(s) == 0.0, at_rest, smooth_mu_f0(s.sqrt(), c.mu_s, c.mu_k, self.eps_v));
+        // A branch, not a `select`: exact rest is rare, so the branch is well predicted, and
+        // the usual case skips the rest form's division.
+        let f0 = if re(s) == 0.0 {
+            s * (c.mu_s / self.eps_v) + smooth_mu_f0_at_rest(c.mu_s, c.mu_k, self.eps_v)
+        } else {
+            smooth_mu_f0(s.sqrt(), c.mu_s, c.mu_k, self.eps_v)
+        };
         f0 * self.scale()
     }
 }

@@ -102,9 +102,13 @@ impl FrictionPotential {
     /// friction collisions were built for).
     pub fn value(&self, collisions: &FrictionCollisions, mesh: &CollisionMesh, velocities: &[f64]) -> Result<f64> {
         self.check(collisions, mesh, velocities)?;
+        // A copy, so that eps_v and what is computed from it stay out of the per-collision loop.
+        let potential = *self;
         let mut sum = ValueSum::new();
         for_each_list!(collisions, |list, N| {
-            sum.add::<N, _>(list, velocities, |c, v| crate::scalar::Energy::<N>::value(&self.collision_energy(c), v));
+            sum.add::<N, _>(list, velocities, move |c, v| {
+                crate::scalar::Energy::<N>::value(&potential.collision_energy(c), v)
+            });
         });
         Ok(sum.total())
     }
@@ -118,9 +122,10 @@ impl FrictionPotential {
     ) -> Result<Vec<f64>> {
         self.check(collisions, mesh, velocities)?;
         let mut gradient = vec![0.0; velocities.len()];
+        let potential = *self;
         let mut sum = GradientSum::new();
         for_each_list!(collisions, |list, N| {
-            sum.add::<N, _>(list, velocities, |c, v| self.local_gradient::<N>(c, v));
+            sum.add::<N, _>(list, velocities, move |c, v| potential.local_gradient::<N>(c, v));
         });
         sum.add_to(&mut gradient);
         Ok(gradient)

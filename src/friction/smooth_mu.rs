@@ -14,6 +14,10 @@ use crate::scalar::{Energy, Handwritten, Scalar, constant, re, select};
 
 /// $\mu(y) = \mu_s + (\mu_k - \mu_s)\, g(y / \epsilon_v)$ (see the module), for `y` $\ge 0$.
 pub fn smooth_mu<D: Scalar>(y: D, mu_s: f64, mu_k: f64, eps_v: f64) -> D {
+    if mu_k == mu_s {
+        // Δ = 0: the blend's term is 0, so this rounds the same.
+        return constant(mu_s);
+    }
     let z = y * (1.0 / eps_v);
     let r = -z + 1.0;
     let rising = select(re(z) < 0.5, z * z * 2.0, -(r * r * 2.0) + 1.0);
@@ -59,9 +63,16 @@ pub fn smooth_mu_f0<D: Scalar>(y: D, mu_s: f64, mu_k: f64, eps_v: f64) -> D {
     let z = y * (1.0 / eps_v);
     let z2 = z * z;
     let f = z2 * (-z * (1.0 / 3.0) + 1.0) - 2.0 / 3.0;
-    let g = select(re(z) < 0.5, z2 * z2 * (-z * 0.4 + 1.0), z2 * (z * (z * (z * 0.4 - 2.0) + 3.0) - 1.0) + 3.0 / 80.0)
-        - 7.0 / 16.0;
-    select(re(y) >= eps_v, y * mu_k, (f * mu_s + g * (mu_k - mu_s) + mu_k) * eps_v)
+    let below = if mu_k == mu_s {
+        // Δ = 0: G's term is 0 (G is finite), so skipping it rounds the same.
+        f * mu_s + mu_k
+    } else {
+        let g =
+            select(re(z) < 0.5, z2 * z2 * (-z * 0.4 + 1.0), z2 * (z * (z * (z * 0.4 - 2.0) + 3.0) - 1.0) + 3.0 / 80.0)
+                - 7.0 / 16.0;
+        f * mu_s + g * (mu_k - mu_s) + mu_k
+    };
+    select(re(y) >= eps_v, y * mu_k, below * eps_v)
 }
 
 /// [`smooth_mu_f0`] at rest ($y = 0$): $\epsilon_v (\mu_k - 2 \mu_s / 3 - 7 \Delta / 16)$, the
