@@ -134,10 +134,13 @@ impl LocalPotential for LocalBarrier {
         true
     }
 
+    // Inlined into the assembly loop, so that the gathered positions need not go through memory.
+    #[inline(always)]
     fn local_value<const N: usize, C: CollisionStencil<N>>(&self, collision: &C, x: &SVector<f64, N>) -> f64 {
         self.potential.collision_energy(collision, self.dmin).value(x)
     }
 
+    #[inline(always)]
     fn local_gradient<const N: usize, C: CollisionStencil<N>>(
         &self,
         collision: &C,
