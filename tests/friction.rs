@@ -982,6 +982,52 @@ mod tutorial {
         check(&cubes(), FrictionCoefficients::Uniform { mu_s: 0.5, mu_k: 0.3 }, &CUBES_STATIC_KINETIC);
     }
 
+    /// The assembled value (which reads the velocities without gathering each stencil) is the
+    /// sum of the per-collision energies that autodiff differentiates, with static and kinetic
+    /// coefficients and with some stencils at rest.
+    #[test]
+    fn assembled_value_is_the_sum_of_collision_energies() {
+        use diffipc::collisions::Stencil;
+        use diffipc::friction::FrictionCollision;
+        use diffipc::scalar::Energy;
+        /// The energies of `list` (stencils of N entries) summed in order, and how many of
+        /// its stencils are at rest.
+        fn energies<const N: usize>(
+            potential: &FrictionPotential,
+            list: &[FrictionCollision],
+            v: &[f64],
+        ) -> (f64, usize) {
+            list.iter().fold((0.0, 0), |(sum, rest), c| {
+                let x = c.gather::<N>(v);
+                let value = Energy::<N>::value(&potential.collision_energy(c), &x);
+                (sum + value, rest + usize::from(c.tangential_velocity(&x) == [0.0; 2]))
+            })
+        }
+        let bunny = bunny();
+        let (mesh, mut v) = (&bunny.mesh, bunny.velocities.clone());
+        v.iter_mut().take(600).for_each(|x| *x = 0.0);
+        let coefficients = FrictionCoefficients::Uniform { mu_s: 0.5, mu_k: 0.3 };
+        let friction = FrictionCollisions::build_with_coefficients(
+            mesh,
+            &bunny.vertices,
+            &bunny.collisions,
+            &bunny.barrier,
+            coefficients,
+        )
+        .unwrap();
+        let potential = FrictionPotential::new(bunny.eps_v).unwrap();
+        let parts = [
+            energies::<6>(&potential, friction.vv(), &v),
+            energies::<9>(&potential, friction.ev(), &v),
+            energies::<12>(&potential, friction.ee(), &v),
+            energies::<12>(&potential, friction.fv(), &v),
+        ];
+        let expected: f64 = parts.iter().map(|p| p.0).sum();
+        assert!(parts.iter().map(|p| p.1).sum::<usize>() > 0, "no stencil at rest");
+        let got = potential.value(&friction, mesh, &v).unwrap();
+        assert!((got - expected).abs() <= 1e-13 * expected.abs(), "{got:e} vs {expected:e}");
+    }
+
     /// Directional central differences of the assembled value and gradient match the
     /// assembled gradient and Hessian on the bunny (mixed static and kinetic contacts).
     #[test]

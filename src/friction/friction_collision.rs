@@ -71,21 +71,41 @@ impl FrictionCollision {
     pub fn tangential_velocity<D: Scalar, const N: usize>(&self, v: &SVector<D, N>) -> [D; 2] {
         // Fixed-size loops per dimension: the stencil's size N / dim is then known.
         if self.dim == 3 {
-            self.tangential_velocity_fixed::<D, N, 3>(v)
+            self.tangential_velocity_of::<D, N, 3>(|i, d| v[i * 3 + d])
         } else {
-            self.tangential_velocity_fixed::<D, N, 2>(v)
+            self.tangential_velocity_of::<D, N, 2>(|i, d| v[i * 2 + d])
         }
     }
 
+    /// [`Self::tangential_velocity`] read straight from the velocities of the whole mesh
+    /// (flat row-major), for a stencil of `N` entries.
+    ///
+    /// The same operations without the gathered stencil vector: whether that vector stays in
+    /// registers depends on the compiler's inlining (with link-time optimisation it did not,
+    /// and its wide loads waited on the narrow stores that had just filled it).
     #[inline(always)]
-    fn tangential_velocity_fixed<D: Scalar, const N: usize, const DIM: usize>(&self, v: &SVector<D, N>) -> [D; 2] {
+    pub fn tangential_velocity_in<const N: usize>(&self, velocities: &[f64]) -> [f64; 2] {
+        let ids = &self.vertex_ids;
+        if self.dim == 3 {
+            self.tangential_velocity_of::<f64, N, 3>(|i, d| velocities[ids[i] * 3 + d])
+        } else {
+            self.tangential_velocity_of::<f64, N, 2>(|i, d| velocities[ids[i] * 2 + d])
+        }
+    }
+
+    /// $u$ from `velocity(i, d)`, coordinate `d` of the stencil's vertex `i`.
+    #[inline(always)]
+    fn tangential_velocity_of<D: Scalar, const N: usize, const DIM: usize>(
+        &self,
+        velocity: impl Fn(usize, usize) -> D,
+    ) -> [D; 2] {
         // v_rel = Σ_i c_i v_i first (as IPC Toolkit's Γ v), then u = Tᵀ v_rel.
         let mut relative = [constant::<D>(0.0); DIM];
         // N may pad the stencil (a 2D stencil in a 12-vector): vertices past the four weights
         // have none.
         for (i, &c) in self.relative_velocity_weights.iter().enumerate().take(N / DIM) {
             for (d, r) in relative.iter_mut().enumerate() {
-                *r += v[i * DIM + d] * c;
+                *r += velocity(i, d) * c;
             }
         }
         let mut u = [constant::<D>(0.0); 2];
@@ -191,8 +211,15 @@ impl FrictionCollisionEnergy<'_> {
 impl<const N: usize> Energy<N> for FrictionCollisionEnergy<'_> {
     #[inline(always)]
     fn value<D: Scalar>(&self, v: &SVector<D, N>) -> D {
+        self.value_at(self.collision.tangential_velocity(v))
+    }
+}
+
+impl FrictionCollisionEnergy<'_> {
+    /// The value at the tangential relative velocity `u`.
+    #[inline(always)]
+    pub fn value_at<D: Scalar>(&self, [u0, u1]: [D; 2]) -> D {
         let c = self.collision;
-        let [u0, u1] = c.tangential_velocity(v);
         let s = u0 * u0 + u1 * u1;
         // At rest: μf₀(y) = μf₀(0) + μ_s y² / ε_v + O(y³), written in s = y² so that no square
         // root of 0 is differentiated; the dropped terms have zero value, gradient and Hessian.

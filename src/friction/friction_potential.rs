@@ -106,8 +106,8 @@ impl FrictionPotential {
         let potential = *self;
         let mut sum = ValueSum::new();
         for_each_list!(collisions, |list, N| {
-            sum.add::<N, _>(list, velocities, move |c, v| {
-                crate::scalar::Energy::<N>::value(&potential.collision_energy(c), v)
+            sum.add_each(list, move |c| {
+                potential.collision_energy(c).value_at(c.tangential_velocity_in::<N>(velocities))
             });
         });
         Ok(sum.total())

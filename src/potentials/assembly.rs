@@ -90,9 +90,15 @@ impl<'a> ValueSum<'a> {
         vertices: &'a [f64],
         local: impl Fn(&S, &SVector<f64, N>) -> f64 + Sync + Copy + 'a,
     ) {
+        self.add_each(stencils, move |s| local(s, &s.gather::<N>(vertices)));
+    }
+
+    /// Adds $\sum_k$ `local(stencil_k)` over `stencils` (for kernels that read the positions
+    /// themselves).
+    pub fn add_each<S: Sync>(&mut self, stencils: &'a [S], local: impl Fn(&S) -> f64 + Sync + Copy + 'a) {
         self.stencils += stencils.len();
         for chunk in stencils.chunks(JOB) {
-            self.jobs.push(Box::new(move || chunk.iter().map(|s| local(s, &s.gather::<N>(vertices))).sum::<f64>()));
+            self.jobs.push(Box::new(move || chunk.iter().map(local).sum::<f64>()));
         }
     }
 
