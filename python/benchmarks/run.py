@@ -77,12 +77,23 @@ def scenes():
 
 
 def median_call(fn) -> float:
+    """Median time per call over REPEATS samples, after one warm-up call. Calls shorter than
+    BATCH_SECONDS are timed in batches of that length (as `timeit` does): a single 0.1 ms call
+    right after the other library's row measures mostly thread wake-ups, and moved by 2x
+    between runs."""
+    start = time.perf_counter()
+    fn()
+    calls = max(1, math.ceil(BATCH_SECONDS / max(time.perf_counter() - start, 1e-9)))
     times = []
     for _ in range(REPEATS):
         start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
+        for _ in range(calls):
+            fn()
+        times.append((time.perf_counter() - start) / calls)
     return statistics.median(times)
+
+
+BATCH_SECONDS = 2e-3
 
 
 def scene_rows():
