@@ -934,15 +934,20 @@ mod tutorial {
         assert!((got - expected).abs() <= 1e-10 * expected.abs(), "{what}: {got:e} vs ipctk {expected:e}");
     }
 
-    fn check(scene: &Scene, coefficients: FrictionCoefficients, expected: &Expected) {
-        let friction = FrictionCollisions::build_with_coefficients(
+    /// The friction collisions of `scene` with `coefficients`.
+    fn friction_of(scene: &Scene, coefficients: FrictionCoefficients) -> FrictionCollisions {
+        FrictionCollisions::build_with_coefficients(
             &scene.mesh,
             &scene.vertices,
             &scene.collisions,
             &scene.barrier,
             coefficients,
         )
-        .unwrap();
+        .unwrap()
+    }
+
+    fn check(scene: &Scene, coefficients: FrictionCoefficients, expected: &Expected) {
+        let friction = friction_of(scene, coefficients);
         assert_eq!(friction.len(), expected.count);
         close(friction.iter().map(|c| c.normal_force).sum(), expected.normal_force_sum, "sum of normal forces");
         close(friction.iter().map(|c| c.mu_s + 2.0 * c.mu_k).sum(), expected.mu_sum, "sum of coefficients");
@@ -1007,14 +1012,7 @@ mod tutorial {
         let (mesh, mut v) = (&bunny.mesh, bunny.velocities.clone());
         v.iter_mut().take(600).for_each(|x| *x = 0.0);
         let coefficients = FrictionCoefficients::Uniform { mu_s: 0.5, mu_k: 0.3 };
-        let friction = FrictionCollisions::build_with_coefficients(
-            mesh,
-            &bunny.vertices,
-            &bunny.collisions,
-            &bunny.barrier,
-            coefficients,
-        )
-        .unwrap();
+        let friction = friction_of(&bunny, coefficients);
         let potential = FrictionPotential::new(bunny.eps_v).unwrap();
         let parts = [
             energies::<6>(&potential, friction.vv(), &v),
@@ -1097,14 +1095,7 @@ mod tutorial {
         let rest = mesh.rest_positions().to_vec();
         let dmin = cubes.collisions.dmin();
         let coefficients = FrictionCoefficients::Uniform { mu_s: 0.5, mu_k: 0.3 };
-        let friction = FrictionCollisions::build_with_coefficients(
-            mesh,
-            &cubes.vertices,
-            &cubes.collisions,
-            &cubes.barrier,
-            coefficients,
-        )
-        .unwrap();
+        let friction = friction_of(&cubes, coefficients);
         let potential = FrictionPotential::new(cubes.eps_v).unwrap();
         let at_build: Vec<f64> = cubes.vertices.iter().zip(&rest).map(|(x, r)| x - r).collect();
         let f = potential.force(&friction, mesh, &rest, &at_build, v, &cubes.barrier, dmin, false).unwrap();
