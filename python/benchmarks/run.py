@@ -77,10 +77,14 @@ def scenes():
 
 
 def median_call(fn) -> float:
-    """Median time per call over REPEATS samples, after one warm-up call. Calls shorter than
-    BATCH_SECONDS are timed in batches of that length (as `timeit` does): a single 0.1 ms call
-    right after the other library's row measures mostly thread wake-ups, and moved by 2x
-    between runs."""
+    """Median time per call over REPEATS samples, after a pause and one warm-up call. Calls
+    shorter than BATCH_SECONDS are timed in batches of that length (as `timeit` does): a single
+    0.1 ms call right after the other library's row measures mostly thread wake-ups, and moved
+    by 2x between runs. The pause lets the other library's worker threads stop spinning: on 2
+    cores, ipctk's TBB workers still spinning after its call slowed diffipc's bunny friction
+    value from ~0.1 ms to up to 0.26 ms in about half the rounds; 5 ms of pause already
+    removed that."""
+    time.sleep(PAUSE_SECONDS)
     start = time.perf_counter()
     fn()
     calls = max(1, math.ceil(BATCH_SECONDS / max(time.perf_counter() - start, 1e-9)))
@@ -94,6 +98,7 @@ def median_call(fn) -> float:
 
 
 BATCH_SECONDS = 2e-3
+PAUSE_SECONDS = 0.02
 
 
 def scene_rows():
