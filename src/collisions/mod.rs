@@ -61,8 +61,10 @@ pub trait Stencil: Sync + Send {
 #[inline(always)]
 fn gather_fixed<const N: usize, const DIM: usize>(ids: &[usize], vertices: &[f64]) -> SVector<f64, N> {
     // A loop of constant length (ids.len() is N / DIM) writing entry by entry, so that the
-    // vector can live in registers: a slice copy, or a loop as long as `ids`, keeps it on the
+    // vector can live in registers: a slice copy, or a loop as long as `ids`, kept it on the
     // stack, written in 16- and 8-byte pieces that the wider loads after cannot forward from.
+    // Whether it does stay in registers is up to the inlining: with link-time optimisation the
+    // friction value still stalled here (see `FrictionCollision::tangential_velocity_in`).
     let mut x = SVector::<f64, N>::zeros();
     for k in 0..N / DIM {
         let from: &[f64; DIM] = vertices[ids[k] * DIM..][..DIM].try_into().expect("DIM entries");

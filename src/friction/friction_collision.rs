@@ -174,6 +174,23 @@ pub struct FrictionCollisionEnergy<'a> {
 }
 
 impl FrictionCollisionEnergy<'_> {
+    /// The value at the tangential relative velocity `u`.
+    #[inline(always)]
+    pub fn value_at<D: Scalar>(&self, [u0, u1]: [D; 2]) -> D {
+        let c = self.collision;
+        let s = u0 * u0 + u1 * u1;
+        // At rest: μf₀(y) = μf₀(0) + μ_s y² / ε_v + O(y³), written in s = y² so that no square
+        // root of 0 is differentiated; the dropped terms have zero value, gradient and Hessian.
+        // A branch, not a `select`: exact rest is rare, so the branch is well predicted, and
+        // the usual case skips the rest form's division.
+        let f0 = if re(s) == 0.0 {
+            s * (c.mu_s / self.eps_v) + smooth_mu_f0_at_rest(c.mu_s, c.mu_k, self.eps_v)
+        } else {
+            smooth_mu_f0(s.sqrt(), c.mu_s, c.mu_k, self.eps_v)
+        };
+        f0 * self.scale()
+    }
+
     fn scale(&self) -> f64 {
         self.collision.weight * self.collision.normal_force
     }
@@ -212,25 +229,6 @@ impl<const N: usize> Energy<N> for FrictionCollisionEnergy<'_> {
     #[inline(always)]
     fn value<D: Scalar>(&self, v: &SVector<D, N>) -> D {
         self.value_at(self.collision.tangential_velocity(v))
-    }
-}
-
-impl FrictionCollisionEnergy<'_> {
-    /// The value at the tangential relative velocity `u`.
-    #[inline(always)]
-    pub fn value_at<D: Scalar>(&self, [u0, u1]: [D; 2]) -> D {
-        let c = self.collision;
-        let s = u0 * u0 + u1 * u1;
-        // At rest: μf₀(y) = μf₀(0) + μ_s y² / ε_v + O(y³), written in s = y² so that no square
-        // root of 0 is differentiated; the dropped terms have zero value, gradient and Hessian.
-        // A branch, not a `select`: exact rest is rare, so the branch is well predicted, and
-        // the usual case skips the rest form's division.
-        let f0 = if re(s) == 0.0 {
-            s * (c.mu_s / self.eps_v) + smooth_mu_f0_at_rest(c.mu_s, c.mu_k, self.eps_v)
-        } else {
-            smooth_mu_f0(s.sqrt(), c.mu_s, c.mu_k, self.eps_v)
-        };
-        f0 * self.scale()
     }
 }
 
