@@ -149,52 +149,61 @@ impl<const DIM: usize> SortedCells<DIM> {
             Some(keys) => keys.len(),
             None => usize::try_from(grid.num_cells()).ok()?,
         };
+        u32::try_from(num_slots).ok()?;
         let slot = |key: u64| slot_of(occupied.as_deref(), key).expect("a target's cell has a slot");
+        // Per entry, in id order (rayon's collect keeps it): the cell's slot and the packed
+        // entry. Every box touches at least one cell.
+        let keyed: Vec<(u32, u32)> = targets
+            .par_iter()
+            .enumerate()
+            .with_min_len(256)
+            .fold(Vec::new, |mut keyed, (id, aabb)| {
+                grid.for_each_cell(aabb, |key, bits| {
+                    keyed.push((slot(key) as u32, ((id as u32) << DIM) | bits as u32))
+                });
+                keyed
+            })
+            .flatten_iter()
+            .collect();
+        u32::try_from(keyed.len()).ok()?;
         let mut cell_starts = vec![0_u32; num_slots + 1];
-        for aabb in targets {
-            grid.for_each_cell(aabb, |key, _| cell_starts[slot(key) + 1] += 1);
+        for &(slot, _) in &keyed {
+            cell_starts[slot as usize + 1] += 1;
         }
-        let mut total = 0_u64;
-        for start in &mut cell_starts {
-            total += u64::from(*start);
-            *start = u32::try_from(total).ok()?;
+        for c in 1..cell_starts.len() {
+            cell_starts[c] += cell_starts[c - 1];
         }
-        // Counting sort of the packed entries alone (one array written out of order, so the
-        // cells' write positions stay in cache): ids in order, so each cell's ids ascend.
+        // Counting sort of the packed entries (stable, so each cell's ids ascend), with the
+        // boxes as lanes written alongside from the targets' lanes, computed in parallel.
+        let origin = grid.origin();
+        let target_lanes: Vec<Lanes<DIM>> = targets.par_iter().map(|aabb| Lanes::new(aabb, origin)).collect();
         let mut cursor = cell_starts.clone();
-        let total = total as usize;
+        let total = keyed.len();
         let mut entries = vec![0_u32; total];
+        let mut lower: [Vec<f32>; DIM] = std::array::from_fn(|_| vec![0.0; total]);
+        let mut upper: [Vec<f32>; DIM] = std::array::from_fn(|_| vec![0.0; total]);
         let (mut entries_start, mut own_entries) = (Vec::new(), Vec::new());
         if record_own_entries {
-            entries_start.reserve_exact(targets.len() + 1);
-            own_entries.reserve_exact(total);
+            entries_start = vec![0_u32; targets.len() + 1];
+            own_entries = vec![0_u32; total];
         }
-        for (id, aabb) in targets.iter().enumerate() {
-            if record_own_entries {
-                entries_start.push(own_entries.len() as u32);
+        for (index, &(slot, entry)) in keyed.iter().enumerate() {
+            let next = &mut cursor[slot as usize];
+            let k = *next as usize;
+            *next += 1;
+            entries[k] = entry;
+            let id = (entry >> DIM) as usize;
+            let lanes = &target_lanes[id];
+            for axis in 0..DIM {
+                lower[axis][k] = lanes.lower[axis];
+                upper[axis][k] = lanes.upper[axis];
             }
-            grid.for_each_cell(aabb, |key, bits| {
-                let next = &mut cursor[slot(key)];
-                let k = *next as usize;
-                *next += 1;
-                if record_own_entries {
-                    own_entries.push(k as u32);
-                }
-                entries[k] = ((id as u32) << DIM) | bits as u32;
-            });
+            if record_own_entries {
+                own_entries[index] = k as u32;
+                // The last entry of target `id` so far ends its entries.
+                entries_start[id + 1] = index as u32 + 1;
+            }
         }
-        if record_own_entries {
-            entries_start.push(own_entries.len() as u32);
-        }
-        // Then the lanes, written in entry order.
-        let origin = grid.origin();
-        let target = |entry: u32| &targets[(entry >> DIM) as usize];
-        let lower = std::array::from_fn(|axis| {
-            entries.par_iter().map(|&entry| lane(target(entry).min[axis], origin[axis])).collect()
-        });
-        let upper = std::array::from_fn(|axis| {
-            entries.par_iter().map(|&entry| lane(target(entry).max[axis], origin[axis])).collect()
-        });
         Some(Self { grid, cell_starts, occupied, entries, lower, upper, entries_start, own_entries })
     }
 
