@@ -28,11 +28,14 @@ impl<const DIM: usize> Grid<DIM> {
     pub fn fit(boxes: JoinedBoxes<'_, DIM>) -> Self {
         let num_boxes = boxes.len();
         let all = || boxes.first.par_iter().chain(boxes.second.par_iter());
-        let domain = all().copied().reduce_with(|a, b| a.union(&b)).unwrap_or(Aabb::from_point([0.0; DIM]));
+        // The domain and the sum of the boxes' largest sides, in one pass.
+        let (domain, side_sum) = all()
+            .map(|aabb| (*aabb, aabb.extent().iter().copied().fold(0.0_f64, f64::max)))
+            .reduce_with(|(a, sa), (b, sb)| (a.union(&b), sa + sb))
+            .unwrap_or((Aabb::from_point([0.0; DIM]), 0.0));
         let extent = domain.extent();
         let largest_side = extent.iter().copied().fold(0.0_f64, f64::max);
-        let mean_side = all().map(|aabb| aabb.extent().iter().copied().fold(0.0_f64, f64::max)).sum::<f64>()
-            / num_boxes.max(1) as f64;
+        let mean_side = side_sum / num_boxes.max(1) as f64;
         let mut cell_size = CELL_SIZE_FACTOR * mean_side;
         if !(cell_size > 0.0 && cell_size.is_finite()) {
             cell_size = if largest_side > 0.0 && largest_side.is_finite() { largest_side } else { 1.0 };

@@ -240,13 +240,17 @@ impl<const DIM: usize> SortedCells<DIM> {
             // Entries the pair must start in on the axes where the query does not.
             let need = all_axes & !(query_starts as u32);
             let range = entries(key);
-            for start in range.clone().step_by(64) {
-                let (mut offered, sure) = self.offered(start..(start + 64).min(range.end), &lanes, need);
+            // A plain loop: `step_by` costs more per cell than the few chunks it yields.
+            let mut start = range.start;
+            while start < range.end {
+                let end = (start + 64).min(range.end);
+                let (mut offered, sure) = self.offered(start..end, &lanes, need);
                 while offered != 0 {
                     let t = offered.trailing_zeros();
                     visit((self.entries[start + t as usize] >> DIM) as usize, (sure >> t) & 1 == 1);
                     offered &= offered - 1;
                 }
+                start = end;
             }
         });
     }
