@@ -49,8 +49,8 @@ impl BroadPhase for HashGrid {
                         None => cell,
                     }
                 },
-                |j, sure| {
-                    if (sure || queries[i].overlaps(&targets[j])) && keep(i, j) {
+                |j| {
+                    if queries[i].overlaps(&targets[j]) && keep(i, j) {
                         out.push([i, j]);
                     }
                 },
@@ -78,7 +78,8 @@ impl<const DIM: usize> Lanes<DIM> {
 }
 
 /// `x - origin` rounded to `f32`. Both roundings are monotone, so boxes overlapping in `f64`
-/// overlap in these lanes too, and boxes whose lanes overlap strictly overlap in `f64`.
+/// overlap in these lanes too; lanes that touch where the boxes do not are discarded by the
+/// exact test of the offered pairs.
 #[inline(always)]
 fn lane(x: f64, origin: f64) -> f32 {
     (x - origin) as f32
@@ -223,16 +224,16 @@ impl<const DIM: usize> SortedCells<DIM> {
         self.own_entries[range].iter().map(|&k| k as usize)
     }
 
-    /// `visit(j, sure)` for every target `j` whose entry, among `entries(key)` of each cell
-    /// `key` the query touches, is offered to it ([`Self::offered`]): every overlapping pair
-    /// exactly once, and, where `sure` is false, a few more the caller's exact test must
-    /// discard.
+    /// `visit(j)` for every target `j` whose entry, among `entries(key)` of each cell `key`
+    /// the query touches, is offered to it ([`Self::offered`]): every overlapping pair exactly
+    /// once, and a few more (boxes whose `f32` lanes touch but whose `f64` bounds do not) that
+    /// the caller's exact test must discard.
     #[inline]
     fn for_each_offered(
         &self,
         query: &Aabb<DIM>,
         mut entries: impl FnMut(u64) -> Range<usize>,
-        mut visit: impl FnMut(usize, bool),
+        mut visit: impl FnMut(usize),
     ) {
         let lanes = Lanes::new(query, self.grid.origin());
         let all_axes = (1_u32 << DIM) - 1;
@@ -244,10 +245,10 @@ impl<const DIM: usize> SortedCells<DIM> {
             let mut start = range.start;
             while start < range.end {
                 let end = (start + 64).min(range.end);
-                let (mut offered, sure) = self.offered(start..end, &lanes, need);
+                let mut offered = self.offered(start..end, &lanes, need);
                 while offered != 0 {
                     let t = offered.trailing_zeros();
-                    visit((self.entries[start + t as usize] >> DIM) as usize, (sure >> t) & 1 == 1);
+                    visit((self.entries[start + t as usize] >> DIM) as usize);
                     offered &= offered - 1;
                 }
                 start = end;
@@ -255,29 +256,26 @@ impl<const DIM: usize> SortedCells<DIM> {
         });
     }
 
-    /// The masks of the entries of `chunk` (at most 64) offered to the query with `lanes`:
+    /// The mask of the entries of `chunk` (at most 64) offered to the query with `lanes`:
     /// those starting in this cell on the axes of `need` (so the cell holds the lowest corner
     /// of the boxes' intersection, see [`Grid::for_each_cell`]) whose lanes overlap the
-    /// query's; and of those whose lanes overlap with room to spare, strictly on every axis,
-    /// so that the boxes surely overlap (see [`lane`]: `f32(a) < f32(b)` implies `a < b`).
-    /// Every comparison is made, over slices of the chunk's length, so the loop tests several
-    /// entries at once.
+    /// query's. Every comparison is made, over slices of the chunk's length, so the loop tests
+    /// several entries at once. (Telling apart here the lanes that overlap strictly, whose
+    /// boxes surely overlap, took more instructions than the exact tests it saved.)
     #[inline(always)]
-    fn offered(&self, chunk: Range<usize>, lanes: &Lanes<DIM>, need: u32) -> (u64, u64) {
+    fn offered(&self, chunk: Range<usize>, lanes: &Lanes<DIM>, need: u32) -> u64 {
         let starts = &self.entries[chunk.clone()];
         let lower: [&[f32]; DIM] = std::array::from_fn(|axis| &self.lower[axis][chunk.clone()]);
         let upper: [&[f32]; DIM] = std::array::from_fn(|axis| &self.upper[axis][chunk.clone()]);
-        let (mut offered, mut sure) = ([0_u8; 64], [0_u8; 64]);
+        let mut offered = [0_u8; 64];
         for t in 0..starts.len() {
-            let (mut overlap, mut strict) = (starts[t] & need == need, true);
+            let mut overlap = starts[t] & need == need;
             for axis in 0..DIM {
                 let (low, high) = (lower[axis][t], upper[axis][t]);
                 overlap &= (low <= lanes.upper[axis]) & (lanes.lower[axis] <= high);
-                strict &= (low < lanes.upper[axis]) & (lanes.lower[axis] < high);
             }
             offered[t] = u8::from(overlap);
-            sure[t] = u8::from(overlap & strict);
         }
-        (mask_of_verdicts(&offered), mask_of_verdicts(&sure))
+        mask_of_verdicts(&offered)
     }
 }
