@@ -18,6 +18,26 @@ pub(crate) struct Grid<const DIM: usize> {
     last: [i64; DIM],
 }
 
+/// The elementary symmetric polynomials of `extent` (at most 3 axes), by degree.
+#[inline]
+fn symmetric_polynomials<const DIM: usize>(extent: [f64; DIM]) -> [f64; 4] {
+    let mut symmetric = [1.0, 0.0, 0.0, 0.0];
+    for e in extent {
+        for k in (1..=DIM).rev() {
+            symmetric[k] += symmetric[k - 1] * e;
+        }
+    }
+    symmetric
+}
+
+/// A bound on the cells that boxes touch, in a grid with `inverse_cell_size` s, from the sums
+/// over the boxes of [`symmetric_polynomials`] of their extents: a box of extent e touches at
+/// most e_k s + 2 cells on axis k, and the sum over boxes of prod_k (e_k s + 2) is
+/// sum_k symmetric[k] s^k 2^(DIM - k).
+fn cells_bound<const DIM: usize>(symmetric: &[f64; 4], inverse_cell_size: f64) -> f64 {
+    (0..=DIM).map(|k| symmetric[k] * inverse_cell_size.powi(k as i32) * 2_f64.powi((DIM - k) as i32)).sum()
+}
+
 impl<const DIM: usize> Grid<DIM> {
     /// A grid over `boxes` whose cell size is [`CELL_SIZE_FACTOR`] times the mean over boxes of
     /// their largest side.
@@ -28,11 +48,17 @@ impl<const DIM: usize> Grid<DIM> {
     pub fn fit(boxes: JoinedBoxes<'_, DIM>) -> Self {
         let num_boxes = boxes.len();
         let all = || boxes.first.par_iter().chain(boxes.second.par_iter());
-        // The domain and the sum of the boxes' largest sides, in one pass.
-        let (domain, side_sum) = all()
-            .map(|aabb| (*aabb, aabb.extent().iter().copied().fold(0.0_f64, f64::max)))
-            .reduce_with(|(a, sa), (b, sb)| (a.union(&b), sa + sb))
-            .unwrap_or((Aabb::from_point([0.0; DIM]), 0.0));
+        const { assert!(DIM <= 3, "a grid of at most 3 axes") };
+        // In one pass: the domain, the sum of the boxes' largest sides, and the sums over boxes
+        // of the elementary symmetric polynomials of their extents (`symmetric[k]`, of degree
+        // k), which bound the cells the boxes touch for any cell size (see below).
+        let (domain, side_sum, symmetric) = all()
+            .map(|aabb| {
+                let extent = aabb.extent();
+                (*aabb, extent.iter().copied().fold(0.0_f64, f64::max), symmetric_polynomials(extent))
+            })
+            .reduce_with(|(a, sa, pa), (b, sb, pb)| (a.union(&b), sa + sb, std::array::from_fn(|k| pa[k] + pb[k])))
+            .unwrap_or((Aabb::from_point([0.0; DIM]), 0.0, [0.0; 4]));
         let extent = domain.extent();
         let largest_side = extent.iter().copied().fold(0.0_f64, f64::max);
         let mean_side = side_sum / num_boxes.max(1) as f64;
@@ -45,6 +71,14 @@ impl<const DIM: usize> Grid<DIM> {
             let grid = Self::with_cell_size(domain.min, extent, cell_size);
             let fits = grid.dims.iter().try_fold(1_u64, |total, &d| total.checked_mul(d)).is_some();
             if fits {
+                // Only when the bound of `cells_bound` is over the budget are the cells counted
+                // (as `for_each_cell` finds them). The bound is used only where the cell
+                // coordinates are small enough (below 2^40) for their rounding not to matter.
+                let bound = cells_bound::<DIM>(&symmetric, grid.inverse_cell_size);
+                let small = grid.dims.iter().all(|&d| d < 1 << 40);
+                if small && bound * (1.0 + 1e-9) <= budget as f64 {
+                    return grid;
+                }
                 let cells: u64 = all().map(|aabb| grid.cell_count(aabb)).reduce(|| 0, u64::saturating_add);
                 if cells <= budget || grid.dims.iter().all(|&d| d == 1) {
                     return grid;
@@ -134,6 +168,42 @@ impl<const DIM: usize> Grid<DIM> {
                 cell[axis] = low[axis];
                 axis += 1;
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_cells_bound_is_at_least_the_cells_the_boxes_touch() {
+        // Boxes of many sizes and places (a fixed pseudo-random sequence), in grids of cells
+        // from much smaller to much larger than the boxes.
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let boxes: Vec<Aabb<3>> = (0..500)
+            .map(|_| {
+                let min: [f64; 3] = std::array::from_fn(|_| 10.0 * next() - 5.0);
+                let size = 10_f64.powf(-3.0 * next());
+                Aabb::new(min, std::array::from_fn(|k| min[k] + size * next()))
+            })
+            .collect();
+        let domain = boxes.iter().copied().reduce(|a, b| a.union(&b)).expect("boxes");
+        let symmetric = boxes
+            .iter()
+            .map(|b| symmetric_polynomials(b.extent()))
+            .fold([0.0; 4], |a, p| std::array::from_fn(|k| a[k] + p[k]));
+        for cell_size in [1e-3, 7e-3, 0.05, 0.3, 2.0, 20.0] {
+            let grid = Grid::with_cell_size(domain.min, domain.extent(), cell_size);
+            let cells: u64 = boxes.iter().map(|b| grid.cell_count(b)).sum();
+            let bound = cells_bound::<3>(&symmetric, grid.inverse_cell_size);
+            assert!(cells as f64 <= bound, "cell size {cell_size}: {cells} cells, bound {bound}");
         }
     }
 }
