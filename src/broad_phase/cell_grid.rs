@@ -5,6 +5,7 @@
 use rayon::prelude::*;
 
 use super::Aabb;
+use super::grid::counting_sort_by_slot;
 
 /// The low bits of every entry: bit k set when the entry's box has its lowest cell on axis k
 /// in the entry's cell.
@@ -146,20 +147,8 @@ impl CellGrid {
             })
             .flatten_iter()
             .collect();
-        let mut starts = vec![0_u32; num_cells + 1];
-        for &(key, _) in &keyed {
-            starts[key as usize + 1] += 1;
-        }
-        for c in 1..starts.len() {
-            starts[c] += starts[c - 1];
-        }
-        let mut cursor = starts.clone();
         let mut entries = vec![0_u32; keyed.len()];
-        for (key, entry) in keyed {
-            entries[cursor[key as usize] as usize] = entry;
-            cursor[key as usize] += 1;
-        }
-        self.cell_starts = starts;
+        self.cell_starts = counting_sort_by_slot(&keyed, num_cells, |k, _, entry| entries[k] = entry);
         self.entries = entries;
     }
 }

@@ -18,9 +18,35 @@ pub(crate) struct Grid<const DIM: usize> {
     last: [i64; DIM],
 }
 
+/// A stable counting sort of (slot, item) pairs by slot (below `num_slots`): calls
+/// `place(position, index, item)` for the pairs in order, `position` being the item's place in
+/// slot order and `index` its place in `keyed`, and returns where each slot's items start
+/// (`num_slots + 1` entries). The grids sort their entries by cell with it.
+pub(crate) fn counting_sort_by_slot<T: Copy>(
+    keyed: &[(u32, T)],
+    num_slots: usize,
+    mut place: impl FnMut(usize, usize, T),
+) -> Vec<u32> {
+    let mut starts = vec![0_u32; num_slots + 1];
+    for &(slot, _) in keyed {
+        starts[slot as usize + 1] += 1;
+    }
+    for c in 1..starts.len() {
+        starts[c] += starts[c - 1];
+    }
+    let mut cursor = starts.clone();
+    for (index, &(slot, item)) in keyed.iter().enumerate() {
+        let next = &mut cursor[slot as usize];
+        place(*next as usize, index, item);
+        *next += 1;
+    }
+    starts
+}
+
 /// The elementary symmetric polynomials of `extent` (at most 3 axes), by degree.
 #[inline]
 fn symmetric_polynomials<const DIM: usize>(extent: [f64; DIM]) -> [f64; 4] {
+    const { assert!(DIM <= 3, "the polynomials of at most 3 extents") };
     let mut symmetric = [1.0, 0.0, 0.0, 0.0];
     for e in extent {
         for k in (1..=DIM).rev() {
@@ -48,7 +74,6 @@ impl<const DIM: usize> Grid<DIM> {
     pub fn fit(boxes: JoinedBoxes<'_, DIM>) -> Self {
         let num_boxes = boxes.len();
         let all = || boxes.first.par_iter().chain(boxes.second.par_iter());
-        const { assert!(DIM <= 3, "a grid of at most 3 axes") };
         // In one pass: the domain, the sum of the boxes' largest sides, and the sums over boxes
         // of the elementary symmetric polynomials of their extents (`symmetric[k]`, of degree
         // k), which bound the cells the boxes touch for any cell size (see below).

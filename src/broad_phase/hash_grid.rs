@@ -7,7 +7,7 @@ use std::ops::Range;
 
 use rayon::prelude::*;
 
-use super::grid::Grid;
+use super::grid::{Grid, counting_sort_by_slot};
 use super::pairs::{JoinedBoxes, collect_pairs};
 use super::{Aabb, BoxPairs, BroadPhase, SweepAndPrune, mask_of_verdicts};
 
@@ -167,18 +167,10 @@ impl<const DIM: usize> SortedCells<DIM> {
             .flatten_iter()
             .collect();
         u32::try_from(keyed.len()).ok()?;
-        let mut cell_starts = vec![0_u32; num_slots + 1];
-        for &(slot, _) in &keyed {
-            cell_starts[slot as usize + 1] += 1;
-        }
-        for c in 1..cell_starts.len() {
-            cell_starts[c] += cell_starts[c - 1];
-        }
         // Counting sort of the packed entries (stable, so each cell's ids ascend), with the
         // boxes as lanes written alongside from the targets' lanes, computed in parallel.
         let origin = grid.origin();
         let target_lanes: Vec<Lanes<DIM>> = targets.par_iter().map(|aabb| Lanes::new(aabb, origin)).collect();
-        let mut cursor = cell_starts.clone();
         let total = keyed.len();
         let mut entries = vec![0_u32; total];
         let mut lower: [Vec<f32>; DIM] = std::array::from_fn(|_| vec![0.0; total]);
@@ -188,10 +180,7 @@ impl<const DIM: usize> SortedCells<DIM> {
             entries_start = vec![0_u32; targets.len() + 1];
             own_entries = vec![0_u32; total];
         }
-        for (index, &(slot, entry)) in keyed.iter().enumerate() {
-            let next = &mut cursor[slot as usize];
-            let k = *next as usize;
-            *next += 1;
+        let cell_starts = counting_sort_by_slot(&keyed, num_slots, |k, index, entry| {
             entries[k] = entry;
             let id = (entry >> DIM) as usize;
             let lanes = &target_lanes[id];
@@ -204,7 +193,7 @@ impl<const DIM: usize> SortedCells<DIM> {
                 // The last entry of target `id` so far ends its entries.
                 entries_start[id + 1] = index as u32 + 1;
             }
-        }
+        });
         Some(Self { grid, cell_starts, occupied, entries, lower, upper, entries_start, own_entries })
     }
 
