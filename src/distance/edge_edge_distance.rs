@@ -9,31 +9,34 @@ use super::point_point_distance::{add_point_point_gradient, add_point_point_hess
 use super::stencil::impl_stencil_energy;
 use crate::scalar::{Scalar, re};
 
-/// The pair of features a distance type measures, as stencil vertex indices
-/// (ea0 = 0, ea1 = 1, eb0 = 2, eb1 = 3).
-enum Pair {
-    /// Point-point distance between two vertices.
-    PointPoint([usize; 2]),
-    /// Point-line distance of a vertex to the line through two others (`[p, e0, e1]`).
-    PointLine([usize; 3]),
-    /// Line-line distance.
-    LineLine,
-}
-
-#[inline(always)]
-fn pair(dtype: EdgeEdgeDistanceType) -> Pair {
-    use EdgeEdgeDistanceType::*;
-    match dtype {
-        EA0_EB0 => Pair::PointPoint([0, 2]),
-        EA0_EB1 => Pair::PointPoint([0, 3]),
-        EA1_EB0 => Pair::PointPoint([1, 2]),
-        EA1_EB1 => Pair::PointPoint([1, 3]),
-        EA_EB0 => Pair::PointLine([2, 0, 1]),
-        EA_EB1 => Pair::PointLine([3, 0, 1]),
-        EA0_EB => Pair::PointLine([0, 2, 3]),
-        EA1_EB => Pair::PointLine([1, 2, 3]),
-        EA_EB | AUTO => Pair::LineLine,
-    }
+/// Evaluates one of three expressions for the pair of features `$dtype` measures, with the
+/// features' stencil vertex indices (ea0 = 0, ea1 = 1, eb0 = 2, eb1 = 3) bound to constants in
+/// each arm: `pp` for the point-point distance between vertices `[$i, $j]`, `pl` for the
+/// point-line distance of vertex `$p` to the line through `$e0` and `$e1`, `ll` for the
+/// line-line distance.
+///
+/// Every type gets its own arm, so the positions a kernel reads are chosen at compile time
+/// and stay in registers: one arm per kind with the indices in variables made the kernels
+/// read the positions back from the stack, where the loads waited on the stores just made.
+#[rustfmt::skip]
+macro_rules! match_pair {
+    ($dtype:expr,
+     pp |$i:ident, $j:ident| $pp:expr,
+     pl |$p:ident, $e0:ident, $e1:ident| $pl:expr,
+     ll $ll:expr $(,)?) => {{
+        use EdgeEdgeDistanceType::*;
+        match $dtype {
+            EA0_EB0 => { let ($i, $j) = (0, 2); $pp }
+            EA0_EB1 => { let ($i, $j) = (0, 3); $pp }
+            EA1_EB0 => { let ($i, $j) = (1, 2); $pp }
+            EA1_EB1 => { let ($i, $j) = (1, 3); $pp }
+            EA_EB0 => { let ($p, $e0, $e1) = (2, 0, 1); $pl }
+            EA_EB1 => { let ($p, $e0, $e1) = (3, 0, 1); $pl }
+            EA0_EB => { let ($p, $e0, $e1) = (0, 2, 3); $pl }
+            EA1_EB => { let ($p, $e0, $e1) = (1, 2, 3); $pl }
+            EA_EB | AUTO => $ll,
+        }
+    }};
 }
 
 /// `dtype`, with `AUTO` replaced by [`edge_edge_distance_type`] of the real parts.
@@ -67,11 +70,11 @@ pub fn edge_edge_distance<D: Scalar>(
     dtype: EdgeEdgeDistanceType,
 ) -> D {
     let v = [ea0, ea1, eb0, eb1];
-    match pair(resolve(ea0, ea1, eb0, eb1, dtype)) {
-        Pair::PointPoint([i, j]) => point_point_distance(v[i], v[j]),
-        Pair::PointLine([p, e0, e1]) => point_line_distance(v[p], v[e0], v[e1]),
-        Pair::LineLine => line_line_distance(ea0, ea1, eb0, eb1),
-    }
+    match_pair!(resolve(ea0, ea1, eb0, eb1, dtype),
+        pp |i, j| point_point_distance(v[i], v[j]),
+        pl |p, e0, e1| point_line_distance(v[p], v[e0], v[e1]),
+        ll line_line_distance(ea0, ea1, eb0, eb1),
+    )
 }
 
 /// Gradient of [`edge_edge_distance`] with respect to (ea0, ea1, eb0, eb1).
@@ -85,11 +88,11 @@ pub fn edge_edge_distance_gradient(
 ) -> SVector<f64, 12> {
     let v = [ea0, ea1, eb0, eb1];
     let mut g = SVector::<f64, 12>::zeros();
-    match pair(resolve(ea0, ea1, eb0, eb1, dtype)) {
-        Pair::PointPoint([i, j]) => add_point_point_gradient(&mut g, v[i], v[j], [i, j]),
-        Pair::PointLine(k @ [p, e0, e1]) => add_point_line_gradient(&mut g, v[p], v[e0], v[e1], k),
-        Pair::LineLine => g = line_line_distance_gradient(ea0, ea1, eb0, eb1),
-    }
+    match_pair!(resolve(ea0, ea1, eb0, eb1, dtype),
+        pp |i, j| add_point_point_gradient(&mut g, v[i], v[j], [i, j]),
+        pl |p, e0, e1| add_point_line_gradient(&mut g, v[p], v[e0], v[e1], [p, e0, e1]),
+        ll g = line_line_distance_gradient(ea0, ea1, eb0, eb1),
+    );
     g
 }
 
@@ -103,11 +106,11 @@ pub fn edge_edge_distance_hessian(
 ) -> SMatrix<f64, 12, 12> {
     let v = [ea0, ea1, eb0, eb1];
     let mut h = SMatrix::<f64, 12, 12>::zeros();
-    match pair(resolve(ea0, ea1, eb0, eb1, dtype)) {
-        Pair::PointPoint([i, j]) => add_point_point_hessian(&mut h, v[i], v[j], [i, j]),
-        Pair::PointLine(k @ [p, e0, e1]) => add_point_line_hessian(&mut h, v[p], v[e0], v[e1], k),
-        Pair::LineLine => h = line_line_distance_hessian(ea0, ea1, eb0, eb1),
-    }
+    match_pair!(resolve(ea0, ea1, eb0, eb1, dtype),
+        pp |i, j| add_point_point_hessian(&mut h, v[i], v[j], [i, j]),
+        pl |p, e0, e1| add_point_line_hessian(&mut h, v[p], v[e0], v[e1], [p, e0, e1]),
+        ll h = line_line_distance_hessian(ea0, ea1, eb0, eb1),
+    );
     h
 }
 

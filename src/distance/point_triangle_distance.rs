@@ -9,32 +9,45 @@ use super::point_triangle_distance_type::{PointTriangleDistanceType, point_trian
 use super::stencil::impl_stencil_energy;
 use crate::scalar::Scalar;
 
-/// The closest feature as the primitive to measure against, in stencil vertex indices
-/// (`0` is the point, `1..=3` the triangle's vertices).
-enum Feature {
-    Vertex(usize),
-    Edge(usize, usize),
-    Plane,
-}
-
-fn feature<D: Scalar>(
+/// `dtype`, with `AUTO` replaced by [`point_triangle_distance_type`].
+#[inline(always)]
+fn resolve<D: Scalar>(
     p: &SVector<D, 3>,
     t0: &SVector<D, 3>,
     t1: &SVector<D, 3>,
     t2: &SVector<D, 3>,
     dtype: PointTriangleDistanceType,
-) -> Feature {
-    use PointTriangleDistanceType::*;
-    let dtype = if dtype == AUTO { point_triangle_distance_type(p, t0, t1, t2) } else { dtype };
+) -> PointTriangleDistanceType {
     match dtype {
-        P_T0 => Feature::Vertex(1),
-        P_T1 => Feature::Vertex(2),
-        P_T2 => Feature::Vertex(3),
-        P_E0 => Feature::Edge(1, 2),
-        P_E1 => Feature::Edge(2, 3),
-        P_E2 => Feature::Edge(3, 1),
-        P_T | AUTO => Feature::Plane,
+        PointTriangleDistanceType::AUTO => point_triangle_distance_type(p, t0, t1, t2),
+        other => other,
     }
+}
+
+/// Evaluates one of three expressions for the closest feature `$dtype` names, with its
+/// stencil vertex indices (`0` is the point, `1..=3` the triangle's vertices) bound to
+/// constants in each arm: `vertex` for vertex `$i`, `edge` for the edge's line through `$i`
+/// and `$j`, `plane` for the triangle's plane.
+///
+/// As in `edge_edge_distance`, every type gets its own arm so that the positions read are
+/// chosen at compile time and stay in registers.
+#[rustfmt::skip]
+macro_rules! match_feature {
+    ($dtype:expr,
+     vertex |$v:ident| $vertex:expr,
+     edge |$i:ident, $j:ident| $edge:expr,
+     plane $plane:expr $(,)?) => {{
+        use PointTriangleDistanceType::*;
+        match $dtype {
+            P_T0 => { let $v = 1; $vertex }
+            P_T1 => { let $v = 2; $vertex }
+            P_T2 => { let $v = 3; $vertex }
+            P_E0 => { let ($i, $j) = (1, 2); $edge }
+            P_E1 => { let ($i, $j) = (2, 3); $edge }
+            P_E2 => { let ($i, $j) = (3, 1); $edge }
+            P_T | AUTO => $plane,
+        }
+    }};
 }
 
 /// Squared distance between the point `p` and the triangle `(t0, t1, t2)`, computed as the
@@ -53,11 +66,11 @@ pub fn point_triangle_distance<D: Scalar>(
     dtype: PointTriangleDistanceType,
 ) -> D {
     let x = [p, t0, t1, t2];
-    match feature(p, t0, t1, t2, dtype) {
-        Feature::Vertex(i) => point_point_distance(p, x[i]),
-        Feature::Edge(i, j) => point_line_distance(p, x[i], x[j]),
-        Feature::Plane => point_plane_distance(p, t0, t1, t2),
-    }
+    match_feature!(resolve(p, t0, t1, t2, dtype),
+        vertex |i| point_point_distance(p, x[i]),
+        edge |i, j| point_line_distance(p, x[i], x[j]),
+        plane point_plane_distance(p, t0, t1, t2),
+    )
 }
 
 /// Gradient of [`point_triangle_distance`] with respect to `(p, t0, t1, t2)`.
@@ -71,11 +84,11 @@ pub fn point_triangle_distance_gradient(
 ) -> SVector<f64, 12> {
     let x = [p, t0, t1, t2];
     let mut gradient = SVector::zeros();
-    match feature(p, t0, t1, t2, dtype) {
-        Feature::Vertex(i) => add_point_point_gradient(&mut gradient, p, x[i], [0, i]),
-        Feature::Edge(i, j) => add_point_line_gradient(&mut gradient, p, x[i], x[j], [0, i, j]),
-        Feature::Plane => add_point_plane_gradient(&mut gradient, p, t0, t1, t2, [0, 1, 2, 3]),
-    }
+    match_feature!(resolve(p, t0, t1, t2, dtype),
+        vertex |i| add_point_point_gradient(&mut gradient, p, x[i], [0, i]),
+        edge |i, j| add_point_line_gradient(&mut gradient, p, x[i], x[j], [0, i, j]),
+        plane add_point_plane_gradient(&mut gradient, p, t0, t1, t2, [0, 1, 2, 3]),
+    );
     gradient
 }
 
@@ -89,11 +102,11 @@ pub fn point_triangle_distance_hessian(
 ) -> SMatrix<f64, 12, 12> {
     let x = [p, t0, t1, t2];
     let mut hessian = SMatrix::zeros();
-    match feature(p, t0, t1, t2, dtype) {
-        Feature::Vertex(i) => add_point_point_hessian(&mut hessian, p, x[i], [0, i]),
-        Feature::Edge(i, j) => add_point_line_hessian(&mut hessian, p, x[i], x[j], [0, i, j]),
-        Feature::Plane => add_point_plane_hessian(&mut hessian, p, t0, t1, t2, [0, 1, 2, 3]),
-    }
+    match_feature!(resolve(p, t0, t1, t2, dtype),
+        vertex |i| add_point_point_hessian(&mut hessian, p, x[i], [0, i]),
+        edge |i, j| add_point_line_hessian(&mut hessian, p, x[i], x[j], [0, i, j]),
+        plane add_point_plane_hessian(&mut hessian, p, t0, t1, t2, [0, 1, 2, 3]),
+    );
     hessian
 }
 
