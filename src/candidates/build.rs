@@ -24,6 +24,34 @@ pub(crate) struct MeshBoxes<'a, const DIM: usize> {
     pub codimensional_edges: &'a [usize],
 }
 
+/// A test every candidate pair must also pass to be listed, applied in the broad phase as
+/// each overlapping pair is found (so pairs it rejects are never stored). Arguments are mesh
+/// ids: `(vertex, vertex)`, `(edge, vertex)`, `(edge, edge)` and `(face, vertex)`.
+pub(crate) trait PairFilter: Sync {
+    fn vertex_vertex(&self, vertex0: usize, vertex1: usize) -> bool;
+    fn edge_vertex(&self, edge: usize, vertex: usize) -> bool;
+    fn edge_edge(&self, edge0: usize, edge1: usize) -> bool;
+    fn face_vertex(&self, face: usize, vertex: usize) -> bool;
+}
+
+/// Every pair passes: the candidates of IPC Toolkit's `Candidates.build`.
+pub(crate) struct AllPairs;
+
+impl PairFilter for AllPairs {
+    fn vertex_vertex(&self, _: usize, _: usize) -> bool {
+        true
+    }
+    fn edge_vertex(&self, _: usize, _: usize) -> bool {
+        true
+    }
+    fn edge_edge(&self, _: usize, _: usize) -> bool {
+        true
+    }
+    fn face_vertex(&self, _: usize, _: usize) -> bool {
+        true
+    }
+}
+
 /// The boxes of the listed elements, in list order.
 fn gather<const DIM: usize>(boxes: &[Aabb<DIM>], ids: &[usize]) -> Vec<Aabb<DIM>> {
     ids.par_iter().map(|&id| boxes[id]).collect()
@@ -35,15 +63,18 @@ fn gather<const DIM: usize>(boxes: &[Aabb<DIM>], ids: &[usize]) -> Vec<Aabb<DIM>
 /// vertices, and vertex-vertex between codimensional vertices.
 ///
 /// Elements sharing a vertex never pair; a pair is kept only if `can_collide` holds for at
-/// least one (vertex of one, vertex of the other) combination, as in IPC Toolkit.
-pub(crate) fn detect_candidates<const DIM: usize, B, C>(
+/// least one (vertex of one, vertex of the other) combination, as in IPC Toolkit, and only
+/// if it passes `filter`.
+pub(crate) fn detect_candidates<const DIM: usize, B, C, P>(
     mesh: &MeshBoxes<'_, DIM>,
     method: &B,
     can_collide: &C,
+    filter: &P,
 ) -> Candidates
 where
     B: BroadPhase,
     C: Fn(usize, usize) -> bool + Sync,
+    P: PairFilter,
 {
     let (edges, faces) = (mesh.edges, mesh.faces);
     let mut candidates = Candidates::new();
@@ -52,7 +83,8 @@ where
     if codim_vertices.len() > 1 {
         let boxes = gather(mesh.vertex_boxes, codim_vertices);
         let candidates_vv = method.sorted_overlapping_pairs(BoxPairs::Within(&boxes), &|p, q| {
-            can_collide(codim_vertices[p], codim_vertices[q])
+            let (v0, v1) = (codim_vertices[p], codim_vertices[q]);
+            can_collide(v0, v1) && filter.vertex_vertex(v0, v1)
         });
         candidates.vv = candidates_vv
             .into_iter()
@@ -62,7 +94,10 @@ where
 
     let edge_vertex_keep = |edge_id: usize, vertex_id: usize| {
         let [a, b] = edges[edge_id];
-        vertex_id != a && vertex_id != b && (can_collide(vertex_id, a) || can_collide(vertex_id, b))
+        vertex_id != a
+            && vertex_id != b
+            && (can_collide(vertex_id, a) || can_collide(vertex_id, b))
+            && filter.edge_vertex(edge_id, vertex_id)
     };
     if DIM == 2 {
         let pairs =
@@ -90,6 +125,7 @@ where
                 && a1 != b0
                 && a1 != b1
                 && (can_collide(a0, b0) || can_collide(a0, b1) || can_collide(a1, b0) || can_collide(a1, b1))
+                && filter.edge_edge(i, j)
         });
         candidates.ee =
             pairs.into_iter().map(|[edge0_id, edge1_id]| EdgeEdgeCandidate { edge0_id, edge1_id }).collect();
@@ -98,7 +134,9 @@ where
             BoxPairs::Between(mesh.face_boxes, mesh.vertex_boxes),
             &|face_id, vertex_id| {
                 let face: [usize; 3] = faces[face_id];
-                !face.contains(&vertex_id) && face.iter().any(|&f| can_collide(vertex_id, f))
+                !face.contains(&vertex_id)
+                    && face.iter().any(|&f| can_collide(vertex_id, f))
+                    && filter.face_vertex(face_id, vertex_id)
             },
         );
         candidates.fv =
@@ -124,6 +162,7 @@ fn build<const DIM: usize, C>(
     inflation_radius: f64,
     method: BroadPhaseMethod,
     can_collide: &C,
+    filter: &impl PairFilter,
 ) -> Result<Candidates>
 where
     C: Fn(usize, usize) -> bool + Sync,
@@ -158,7 +197,7 @@ where
             codimensional_vertices: codim_vertices,
             codimensional_edges: codim_edges,
         };
-        Ok(detect_candidates(&mesh, &method, can_collide))
+        Ok(detect_candidates(&mesh, &method, can_collide, filter))
     })
 }
 
@@ -210,8 +249,28 @@ impl Candidates {
         C: Fn(usize, usize) -> bool + Sync,
     {
         match dim {
-            2 => build::<2, C>(vertices_t0, vertices_t1, edges, faces, None, inflation_radius, method, can_collide),
-            3 => build::<3, C>(vertices_t0, vertices_t1, edges, faces, None, inflation_radius, method, can_collide),
+            2 => build::<2, C>(
+                vertices_t0,
+                vertices_t1,
+                edges,
+                faces,
+                None,
+                inflation_radius,
+                method,
+                can_collide,
+                &AllPairs,
+            ),
+            3 => build::<3, C>(
+                vertices_t0,
+                vertices_t1,
+                edges,
+                faces,
+                None,
+                inflation_radius,
+                method,
+                can_collide,
+                &AllPairs,
+            ),
             _ => Err(Error::OutOfRange { name: "dim".to_owned(), reason: format!("must be 2 or 3, got {dim}") }),
         }
     }
@@ -232,28 +291,50 @@ impl Candidates {
         if let Some(v1) = vertices_t1 {
             mesh.check_vertices("vertices_t1", v1)?;
         }
-        Self::build_for_checked_mesh(mesh, vertices_t0, vertices_t1, inflation_radius, method)
+        Self::build_for_checked_mesh(mesh, vertices_t0, vertices_t1, inflation_radius, method, &AllPairs)
     }
 
-    /// [`Candidates::build`] for vertex arrays already checked against `mesh`; uses the
-    /// mesh's codimensional vertex and edge lists instead of recomputing them.
+    /// [`Candidates::build`] for vertex arrays already checked against `mesh`, keeping only
+    /// the pairs that pass `filter`; uses the mesh's codimensional vertex and edge lists
+    /// instead of recomputing them.
     pub(crate) fn build_for_checked_mesh(
         mesh: &crate::mesh::CollisionMesh,
         vertices_t0: &[f64],
         vertices_t1: Option<&[f64]>,
         inflation_radius: f64,
         method: BroadPhaseMethod,
+        filter: &impl PairFilter,
     ) -> Result<Self> {
         let (edges, faces) = (mesh.edges(), mesh.faces());
         let always = |_: usize, _: usize| true;
         match mesh.dim() {
             2 => {
                 let codimensional = Some((mesh.codim_vertices(), &[][..]));
-                build::<2, _>(vertices_t0, vertices_t1, edges, faces, codimensional, inflation_radius, method, &always)
+                build::<2, _>(
+                    vertices_t0,
+                    vertices_t1,
+                    edges,
+                    faces,
+                    codimensional,
+                    inflation_radius,
+                    method,
+                    &always,
+                    filter,
+                )
             }
             _ => {
                 let codimensional = Some((mesh.codim_vertices(), mesh.codim_edges()));
-                build::<3, _>(vertices_t0, vertices_t1, edges, faces, codimensional, inflation_radius, method, &always)
+                build::<3, _>(
+                    vertices_t0,
+                    vertices_t1,
+                    edges,
+                    faces,
+                    codimensional,
+                    inflation_radius,
+                    method,
+                    &always,
+                    filter,
+                )
             }
         }
     }

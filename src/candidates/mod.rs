@@ -7,6 +7,7 @@ mod codimensional;
 
 pub use candidate::{EdgeEdgeCandidate, EdgeVertexCandidate, FaceVertexCandidate, VertexVertexCandidate};
 
+pub(crate) use build::{AllPairs, PairFilter};
 pub(crate) use codimensional::{codimensional_edges, codimensional_vertices};
 
 use rayon::prelude::*;

@@ -1,6 +1,7 @@
 //! The collision set of a mesh: build from the broad phase or from candidates, typed
 //! accessors, and the minimum distance.
 
+use nalgebra::Vector3;
 use rayon::prelude::*;
 
 use super::{
@@ -9,7 +10,8 @@ use super::{
 };
 use crate::broad_phase::BroadPhaseMethod;
 use crate::candidates::{
-    Candidates, EdgeEdgeCandidate, EdgeVertexCandidate, FaceVertexCandidate, VertexVertexCandidate,
+    AllPairs, Candidates, EdgeEdgeCandidate, EdgeVertexCandidate, FaceVertexCandidate, PairFilter,
+    VertexVertexCandidate,
 };
 use crate::distance::{
     EdgeEdgeDistanceType, PointEdgeDistanceType, PointTriangleDistanceType, edge_edge_cross_squarednorm,
@@ -76,29 +78,43 @@ pub(super) struct Context<'a> {
     pub(super) area_weighting: bool,
 }
 
-impl Context<'_> {
+impl<'a> Context<'a> {
+    fn new(mesh: &'a CollisionMesh, vertices: &'a [f64], dhat: f64, dmin: f64, options: CollisionSetOptions) -> Self {
+        Self { mesh, vertices, active_below: (dhat + dmin) * (dhat + dmin), area_weighting: options.use_area_weighting }
+    }
+
     pub(super) fn edge_vertex(&self, edge_id: usize, vertex_id: usize, weight: f64) -> Resolved {
         let [e0, e1] = self.mesh.edges()[edge_id];
         Resolved::EdgeVertex(EdgeVertexCollision { edge_id, vertex_id, vertex_ids: [vertex_id, e0, e1], weight })
     }
 
+    fn vertex_vertex_distance<const DIM: usize>(&self, v0: usize, v1: usize) -> f64 {
+        point_point_distance(&point::<DIM>(self.vertices, v0), &point::<DIM>(self.vertices, v1))
+    }
+
     fn vertex_vertex_candidate<const DIM: usize>(&self, c: &VertexVertexCandidate) -> Option<Resolved> {
         let (v0, v1) = (c.vertex0_id, c.vertex1_id);
-        let s = point_point_distance(&point::<DIM>(self.vertices, v0), &point::<DIM>(self.vertices, v1));
-        (s < self.active_below).then(|| {
+        (self.vertex_vertex_distance::<DIM>(v0, v1) < self.active_below).then(|| {
             let weight =
                 if self.area_weighting { 0.5 * (self.mesh.vertex_area(v0) + self.mesh.vertex_area(v1)) } else { 1.0 };
             Resolved::VertexVertex([v0, v1], weight)
         })
     }
 
-    fn edge_vertex_candidate<const DIM: usize>(&self, c: &EdgeVertexCandidate) -> Option<Resolved> {
-        let [e0, e1] = self.mesh.edges()[c.edge_id];
-        let v = c.vertex_id;
+    /// The squared distance of vertex `v` to edge `edge_id`, and its type.
+    fn edge_vertex_distance<const DIM: usize>(&self, edge_id: usize, v: usize) -> (PointEdgeDistanceType, f64) {
+        let [e0, e1] = self.mesh.edges()[edge_id];
         let (p, a, b) =
             (point::<DIM>(self.vertices, v), point::<DIM>(self.vertices, e0), point::<DIM>(self.vertices, e1));
         let dtype = point_edge_distance_type(&p, &a, &b);
-        if point_edge_distance(&p, &a, &b, dtype) >= self.active_below {
+        (dtype, point_edge_distance(&p, &a, &b, dtype))
+    }
+
+    fn edge_vertex_candidate<const DIM: usize>(&self, c: &EdgeVertexCandidate) -> Option<Resolved> {
+        let [e0, e1] = self.mesh.edges()[c.edge_id];
+        let v = c.vertex_id;
+        let (dtype, distance) = self.edge_vertex_distance::<DIM>(c.edge_id, v);
+        if distance >= self.active_below {
             return None;
         }
         let weight = if self.area_weighting { 0.5 * self.mesh.vertex_area(v) } else { 1.0 };
@@ -109,13 +125,22 @@ impl Context<'_> {
         })
     }
 
-    fn edge_edge_candidate(&self, c: &EdgeEdgeCandidate) -> Option<Resolved> {
+    /// The positions of edges `edge0_id` and `edge1_id`, their squared distance and its type.
+    fn edge_edge_distance(&self, edge0_id: usize, edge1_id: usize) -> ([Vector3<f64>; 4], EdgeEdgeDistanceType, f64) {
         let edges = self.mesh.edges();
-        let ([a0, a1], [b0, b1]) = (edges[c.edge0_id], edges[c.edge1_id]);
+        let ([a0, a1], [b0, b1]) = (edges[edge0_id], edges[edge1_id]);
         let x = |i| point::<3>(self.vertices, i);
         let (ea0, ea1, eb0, eb1) = (x(a0), x(a1), x(b0), x(b1));
         let dtype = edge_edge_distance_type(&ea0, &ea1, &eb0, &eb1);
-        if edge_edge_distance(&ea0, &ea1, &eb0, &eb1, dtype) >= self.active_below {
+        let distance = edge_edge_distance(&ea0, &ea1, &eb0, &eb1, dtype);
+        ([ea0, ea1, eb0, eb1], dtype, distance)
+    }
+
+    fn edge_edge_candidate(&self, c: &EdgeEdgeCandidate) -> Option<Resolved> {
+        let edges = self.mesh.edges();
+        let ([a0, a1], [b0, b1]) = (edges[c.edge0_id], edges[c.edge1_id]);
+        let ([ea0, ea1, eb0, eb1], dtype, distance) = self.edge_edge_distance(c.edge0_id, c.edge1_id);
+        if distance >= self.active_below {
             return None;
         }
         let rest = |i| point::<3>(self.mesh.rest_positions(), i);
@@ -154,13 +179,20 @@ impl Context<'_> {
         })
     }
 
-    fn face_vertex_candidate(&self, c: &FaceVertexCandidate) -> Option<Resolved> {
-        let face = self.mesh.faces()[c.face_id];
-        let v = c.vertex_id;
+    /// The squared distance of vertex `v` to face `face_id`, and its type.
+    fn face_vertex_distance(&self, face_id: usize, v: usize) -> (PointTriangleDistanceType, f64) {
+        let face = self.mesh.faces()[face_id];
         let x = |i| point::<3>(self.vertices, i);
         let (p, t0, t1, t2) = (x(v), x(face[0]), x(face[1]), x(face[2]));
         let dtype = point_triangle_distance_type(&p, &t0, &t1, &t2);
-        if point_triangle_distance(&p, &t0, &t1, &t2, dtype) >= self.active_below {
+        (dtype, point_triangle_distance(&p, &t0, &t1, &t2, dtype))
+    }
+
+    fn face_vertex_candidate(&self, c: &FaceVertexCandidate) -> Option<Resolved> {
+        let face = self.mesh.faces()[c.face_id];
+        let v = c.vertex_id;
+        let (dtype, distance) = self.face_vertex_distance(c.face_id, v);
+        if distance >= self.active_below {
             return None;
         }
         let weight = if self.area_weighting { 0.25 * self.mesh.vertex_area(v) } else { 1.0 };
@@ -180,6 +212,31 @@ impl Context<'_> {
                 weight,
             }),
         })
+    }
+}
+
+/// The activity test of the candidate functions above, made in the broad phase: a pair it
+/// fails would be dropped by them, so it is never listed.
+impl PairFilter for Context<'_> {
+    fn vertex_vertex(&self, vertex0: usize, vertex1: usize) -> bool {
+        let distance = match self.mesh.dim() {
+            2 => self.vertex_vertex_distance::<2>(vertex0, vertex1),
+            _ => self.vertex_vertex_distance::<3>(vertex0, vertex1),
+        };
+        distance < self.active_below
+    }
+    fn edge_vertex(&self, edge: usize, vertex: usize) -> bool {
+        let (_, distance) = match self.mesh.dim() {
+            2 => self.edge_vertex_distance::<2>(edge, vertex),
+            _ => self.edge_vertex_distance::<3>(edge, vertex),
+        };
+        distance < self.active_below
+    }
+    fn edge_edge(&self, edge0: usize, edge1: usize) -> bool {
+        self.edge_edge_distance(edge0, edge1).2 < self.active_below
+    }
+    fn face_vertex(&self, face: usize, vertex: usize) -> bool {
+        self.face_vertex_distance(face, vertex).1 < self.active_below
     }
 }
 
@@ -223,7 +280,16 @@ impl Collisions {
         check_build_arguments(mesh, vertices, dhat, dmin, options)?;
         // One entry into the thread pool for the broad and the narrow phase's loops.
         crate::parallel::in_thread_pool(|| {
-            let candidates = Candidates::build_for_checked_mesh(mesh, vertices, None, 0.5 * (dhat + dmin), method)?;
+            let inflation = 0.5 * (dhat + dmin);
+            // The broad phase lists only the pairs within the activation distance (most of the
+            // overlapping ones are not), by the test `from_candidates` makes. The improved max
+            // approximator's correction terms are taken over all candidates, so it gets them all.
+            let candidates = if options.use_improved_max_approximator {
+                Candidates::build_for_checked_mesh(mesh, vertices, None, inflation, method, &AllPairs)?
+            } else {
+                let near = Context::new(mesh, vertices, dhat, dmin, options);
+                Candidates::build_for_checked_mesh(mesh, vertices, None, inflation, method, &near)?
+            };
             Self::from_candidates(&candidates, mesh, vertices, dhat, dmin, options)
         })
     }
@@ -277,12 +343,7 @@ impl Collisions {
                     .into(),
             });
         }
-        let context = Context {
-            mesh,
-            vertices,
-            active_below: (dhat + dmin) * (dhat + dmin),
-            area_weighting: options.use_area_weighting,
-        };
+        let context = Context::new(mesh, vertices, dhat, dmin, options);
         let mut resolved: Vec<Resolved> = Vec::new();
         if mesh.dim() == 2 {
             resolved.par_extend(candidates.vv.par_iter().filter_map(|c| context.vertex_vertex_candidate::<2>(c)));
