@@ -248,29 +248,10 @@ impl Candidates {
     where
         C: Fn(usize, usize) -> bool + Sync,
     {
+        let (v0, v1, radius) = (vertices_t0, vertices_t1, inflation_radius);
         match dim {
-            2 => build::<2, C>(
-                vertices_t0,
-                vertices_t1,
-                edges,
-                faces,
-                None,
-                inflation_radius,
-                method,
-                can_collide,
-                &AllPairs,
-            ),
-            3 => build::<3, C>(
-                vertices_t0,
-                vertices_t1,
-                edges,
-                faces,
-                None,
-                inflation_radius,
-                method,
-                can_collide,
-                &AllPairs,
-            ),
+            2 => build::<2, C>(v0, v1, edges, faces, None, radius, method, can_collide, &AllPairs),
+            3 => build::<3, C>(v0, v1, edges, faces, None, radius, method, can_collide, &AllPairs),
             _ => Err(Error::OutOfRange { name: "dim".to_owned(), reason: format!("must be 2 or 3, got {dim}") }),
         }
     }
@@ -307,34 +288,15 @@ impl Candidates {
     ) -> Result<Self> {
         let (edges, faces) = (mesh.edges(), mesh.faces());
         let always = |_: usize, _: usize| true;
+        let (v0, v1, radius) = (vertices_t0, vertices_t1, inflation_radius);
         match mesh.dim() {
             2 => {
                 let codimensional = Some((mesh.codim_vertices(), &[][..]));
-                build::<2, _>(
-                    vertices_t0,
-                    vertices_t1,
-                    edges,
-                    faces,
-                    codimensional,
-                    inflation_radius,
-                    method,
-                    &always,
-                    filter,
-                )
+                build::<2, _>(v0, v1, edges, faces, codimensional, radius, method, &always, filter)
             }
             _ => {
                 let codimensional = Some((mesh.codim_vertices(), mesh.codim_edges()));
-                build::<3, _>(
-                    vertices_t0,
-                    vertices_t1,
-                    edges,
-                    faces,
-                    codimensional,
-                    inflation_radius,
-                    method,
-                    &always,
-                    filter,
-                )
+                build::<3, _>(v0, v1, edges, faces, codimensional, radius, method, &always, filter)
             }
         }
     }
