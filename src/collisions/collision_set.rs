@@ -83,6 +83,11 @@ impl<'a> Context<'a> {
         Self { mesh, vertices, active_below: (dhat + dmin) * (dhat + dmin), area_weighting: options.use_area_weighting }
     }
 
+    /// Whether a pair at `squared_distance` is active (closer than $\hat d + d_{min}$).
+    fn is_active(&self, squared_distance: f64) -> bool {
+        squared_distance < self.active_below
+    }
+
     pub(super) fn edge_vertex(&self, edge_id: usize, vertex_id: usize, weight: f64) -> Resolved {
         let [e0, e1] = self.mesh.edges()[edge_id];
         Resolved::EdgeVertex(EdgeVertexCollision { edge_id, vertex_id, vertex_ids: [vertex_id, e0, e1], weight })
@@ -94,7 +99,7 @@ impl<'a> Context<'a> {
 
     fn vertex_vertex_candidate<const DIM: usize>(&self, c: &VertexVertexCandidate) -> Option<Resolved> {
         let (v0, v1) = (c.vertex0_id, c.vertex1_id);
-        (self.vertex_vertex_distance::<DIM>(v0, v1) < self.active_below).then(|| {
+        self.is_active(self.vertex_vertex_distance::<DIM>(v0, v1)).then(|| {
             let weight =
                 if self.area_weighting { 0.5 * (self.mesh.vertex_area(v0) + self.mesh.vertex_area(v1)) } else { 1.0 };
             Resolved::VertexVertex([v0, v1], weight)
@@ -114,7 +119,7 @@ impl<'a> Context<'a> {
         let [e0, e1] = self.mesh.edges()[c.edge_id];
         let v = c.vertex_id;
         let (dtype, distance) = self.edge_vertex_distance::<DIM>(c.edge_id, v);
-        if distance >= self.active_below {
+        if !self.is_active(distance) {
             return None;
         }
         let weight = if self.area_weighting { 0.5 * self.mesh.vertex_area(v) } else { 1.0 };
@@ -140,7 +145,7 @@ impl<'a> Context<'a> {
         let edges = self.mesh.edges();
         let ([a0, a1], [b0, b1]) = (edges[c.edge0_id], edges[c.edge1_id]);
         let ([ea0, ea1, eb0, eb1], dtype, distance) = self.edge_edge_distance(c.edge0_id, c.edge1_id);
-        if distance >= self.active_below {
+        if !self.is_active(distance) {
             return None;
         }
         let rest = |i| point::<3>(self.mesh.rest_positions(), i);
@@ -192,7 +197,7 @@ impl<'a> Context<'a> {
         let face = self.mesh.faces()[c.face_id];
         let v = c.vertex_id;
         let (dtype, distance) = self.face_vertex_distance(c.face_id, v);
-        if distance >= self.active_below {
+        if !self.is_active(distance) {
             return None;
         }
         let weight = if self.area_weighting { 0.25 * self.mesh.vertex_area(v) } else { 1.0 };
@@ -223,20 +228,20 @@ impl PairFilter for Context<'_> {
             2 => self.vertex_vertex_distance::<2>(vertex0, vertex1),
             _ => self.vertex_vertex_distance::<3>(vertex0, vertex1),
         };
-        distance < self.active_below
+        self.is_active(distance)
     }
     fn edge_vertex(&self, edge: usize, vertex: usize) -> bool {
         let (_, distance) = match self.mesh.dim() {
             2 => self.edge_vertex_distance::<2>(edge, vertex),
             _ => self.edge_vertex_distance::<3>(edge, vertex),
         };
-        distance < self.active_below
+        self.is_active(distance)
     }
     fn edge_edge(&self, edge0: usize, edge1: usize) -> bool {
-        self.edge_edge_distance(edge0, edge1).2 < self.active_below
+        self.is_active(self.edge_edge_distance(edge0, edge1).2)
     }
     fn face_vertex(&self, face: usize, vertex: usize) -> bool {
-        self.face_vertex_distance(face, vertex).1 < self.active_below
+        self.is_active(self.face_vertex_distance(face, vertex).1)
     }
 }
 
