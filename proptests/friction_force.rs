@@ -58,9 +58,11 @@ fn check<C: CollisionStencil<N>, const N: usize>(
         let auto = force.autodiff_jacobian(x, v, wrt);
         prop_assert!(hand.iter().all(|a| a.is_finite()), "{what} {wrt:?}: not finite");
         // Sliding in 2D the exact velocity Jacobian is 0 and autodiff cancels to ~1e-16 of its
-        // scale w N / eps_v: the floor is 1e-6 of that scale.
-        let (n, _) = force.normal_force(force.distance(x));
-        let floor = if wrt == DiffWrt::Velocities { 1e-6 * force.friction.weight * n / force.eps_v } else { 1e-12 };
+        // scale, that of the same Jacobian in the static regime (w N / eps_v times the squared
+        // size of the velocity-to-tangent map, large for a point far from a short edge): the
+        // floor is 1e-6 of the Jacobian at a thousandth of the velocity.
+        let floor =
+            if wrt == DiffWrt::Velocities { 1e-6 * force.autodiff_jacobian(x, &(v * 1e-3), wrt).amax() } else { 1e-12 };
         let e = error(&hand, &auto, floor);
         prop_assert!(e <= 1e-8, "{what} {wrt:?}: handwritten vs autodiff {e:e}\n{hand}\n{auto}");
         let (along, h) = if wrt == DiffWrt::Velocities { (v, 1e-6 * force.eps_v) } else { (x, 1e-7) };
