@@ -84,7 +84,7 @@ impl<'a> Context<'a> {
     }
 
     /// Whether a pair at `squared_distance` is active (closer than $\hat d + d_{min}$).
-    fn is_active(&self, squared_distance: f64) -> bool {
+    pub(super) fn is_active(&self, squared_distance: f64) -> bool {
         squared_distance < self.active_below
     }
 
@@ -97,9 +97,13 @@ impl<'a> Context<'a> {
         point_point_distance(&point::<DIM>(self.vertices, v0), &point::<DIM>(self.vertices, v1))
     }
 
+    pub(super) fn point_point_active<const DIM: usize>(&self, v0: usize, v1: usize) -> bool {
+        self.is_active(self.vertex_vertex_distance::<DIM>(v0, v1))
+    }
+
     fn vertex_vertex_candidate<const DIM: usize>(&self, c: &VertexVertexCandidate) -> Option<Resolved> {
         let (v0, v1) = (c.vertex0_id, c.vertex1_id);
-        self.is_active(self.vertex_vertex_distance::<DIM>(v0, v1)).then(|| {
+        self.point_point_active::<DIM>(v0, v1).then(|| {
             let weight =
                 if self.area_weighting { 0.5 * (self.mesh.vertex_area(v0) + self.mesh.vertex_area(v1)) } else { 1.0 };
             Resolved::VertexVertex([v0, v1], weight)
@@ -107,7 +111,11 @@ impl<'a> Context<'a> {
     }
 
     /// The squared distance of vertex `v` to edge `edge_id`, and its type.
-    fn edge_vertex_distance<const DIM: usize>(&self, edge_id: usize, v: usize) -> (PointEdgeDistanceType, f64) {
+    pub(super) fn edge_vertex_distance<const DIM: usize>(
+        &self,
+        edge_id: usize,
+        v: usize,
+    ) -> (PointEdgeDistanceType, f64) {
         let [e0, e1] = self.mesh.edges()[edge_id];
         let (p, a, b) =
             (point::<DIM>(self.vertices, v), point::<DIM>(self.vertices, e0), point::<DIM>(self.vertices, e1));
@@ -115,19 +123,30 @@ impl<'a> Context<'a> {
         (dtype, point_edge_distance(&p, &a, &b, dtype))
     }
 
-    fn edge_vertex_candidate<const DIM: usize>(&self, c: &EdgeVertexCandidate) -> Option<Resolved> {
-        let [e0, e1] = self.mesh.edges()[c.edge_id];
-        let v = c.vertex_id;
-        let (dtype, distance) = self.edge_vertex_distance::<DIM>(c.edge_id, v);
+    /// Vertex `vertex` against edge `edge_id` with weight `weight`, as the collision of its
+    /// closest features, or nothing if inactive.
+    pub(super) fn point_edge_term<const DIM: usize>(
+        &self,
+        edge_id: usize,
+        vertex: usize,
+        weight: f64,
+    ) -> Option<Resolved> {
+        let [e0, e1] = self.mesh.edges()[edge_id];
+        let (dtype, distance) = self.edge_vertex_distance::<DIM>(edge_id, vertex);
         if !self.is_active(distance) {
             return None;
         }
-        let weight = if self.area_weighting { 0.5 * self.mesh.vertex_area(v) } else { 1.0 };
         Some(match dtype {
-            PointEdgeDistanceType::P_E0 => Resolved::VertexVertex([v, e0], weight),
-            PointEdgeDistanceType::P_E1 => Resolved::VertexVertex([v, e1], weight),
-            _ => self.edge_vertex(c.edge_id, v, weight),
+            PointEdgeDistanceType::P_E0 => Resolved::VertexVertex([vertex, e0], weight),
+            PointEdgeDistanceType::P_E1 => Resolved::VertexVertex([vertex, e1], weight),
+            _ => self.edge_vertex(edge_id, vertex, weight),
         })
+    }
+
+    fn edge_vertex_candidate<const DIM: usize>(&self, c: &EdgeVertexCandidate) -> Option<Resolved> {
+        let v = c.vertex_id;
+        let weight = if self.area_weighting { 0.5 * self.mesh.vertex_area(v) } else { 1.0 };
+        self.point_edge_term::<DIM>(c.edge_id, v, weight)
     }
 
     /// The positions of edges `edge0_id` and `edge1_id`, their squared distance and its type.

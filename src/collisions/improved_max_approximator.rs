@@ -35,7 +35,6 @@ use super::collision_set::{Context, Resolved};
 use crate::candidates::{EdgeEdgeCandidate, EdgeVertexCandidate, FaceVertexCandidate};
 use crate::distance::{
     EdgeEdgeDistanceType, PointEdgeDistanceType, edge_edge_cross_squarednorm, edge_edge_mollifier_threshold,
-    point_edge_distance, point_edge_distance_type, point_point_distance,
 };
 use crate::mesh::point;
 
@@ -51,27 +50,6 @@ impl Context<'_> {
     fn is_interior_vertex(&self, vertex: usize) -> bool {
         let edge_faces = self.mesh.edge_face_adjacencies();
         self.mesh.vertex_edge_adjacencies().neighbors(vertex).iter().any(|&e| edge_faces.neighbors(e).len() >= 2)
-    }
-
-    /// Vertex `vertex` against edge `edge_id` with weight `weight`, as the collision of its
-    /// closest features, or nothing if inactive.
-    fn point_edge_term<const DIM: usize>(&self, edge_id: usize, vertex: usize, weight: f64) -> Option<Resolved> {
-        let [e0, e1] = self.mesh.edges()[edge_id];
-        let x = |i| point::<DIM>(self.vertices, i);
-        let (p, a, b) = (x(vertex), x(e0), x(e1));
-        let dtype = point_edge_distance_type(&p, &a, &b);
-        if point_edge_distance(&p, &a, &b, dtype) >= self.active_below {
-            return None;
-        }
-        Some(match dtype {
-            PointEdgeDistanceType::P_E0 => Resolved::VertexVertex([vertex, e0], weight),
-            PointEdgeDistanceType::P_E1 => Resolved::VertexVertex([vertex, e1], weight),
-            _ => self.edge_vertex(edge_id, vertex, weight),
-        })
-    }
-
-    fn point_point_active<const DIM: usize>(&self, v0: usize, v1: usize) -> bool {
-        point_point_distance(&point::<DIM>(self.vertices, v0), &point::<DIM>(self.vertices, v1)) < self.active_below
     }
 
     /// The weight of a term whose vertex `vertex` comes from a face-vertex candidate.
@@ -159,10 +137,8 @@ impl Context<'_> {
     ) -> Option<Resolved> {
         use EdgeEdgeDistanceType::*;
         let ([e0, e1], [f0, f1]) = (self.mesh.edges()[e], self.mesh.edges()[f]);
-        let x = |k| point::<3>(self.vertices, k);
-        let (p, a, b) = (x(v), x(e0), x(e1));
-        let point_dtype = point_edge_distance_type(&p, &a, &b);
-        if point_edge_distance(&p, &a, &b, point_dtype) >= self.active_below {
+        let (point_dtype, distance) = self.edge_vertex_distance::<3>(e, v);
+        if !self.is_active(distance) {
             return None;
         }
         let dtype = match (point_dtype, i) {
