@@ -9,6 +9,7 @@ mod project_to_pd;
 mod project_to_psd;
 mod project_translation_invariant;
 mod psd_projection_method;
+mod small_symmetric_eigen;
 mod symmetric_eigen;
 
 pub use project_to_pd::project_to_pd;

@@ -1,8 +1,9 @@
 //! PSD projection of the Hessian of a translation-invariant stencil energy in the reduced
 //! basis orthogonal to translations.
 
-use nalgebra::{Const, DMatrix, Dyn, SMatrix, SymmetricEigen};
+use nalgebra::SMatrix;
 
+use super::small_symmetric_eigen::symmetric_eigen;
 use super::{PSDProjectionMethod, project_to_psd};
 
 /// The Helmert basis of the vectors of $\mathbb{R}^K$ orthogonal to $(1, \dots, 1)$: row
@@ -20,25 +21,31 @@ pub(crate) fn helmert(k: usize) -> [[f64; 4]; 3] {
     h
 }
 
-/// Eigen-decomposition of the symmetric `m x m` matrix stored column-major in `b`, on a
-/// fixed-size matrix for the sizes stencils produce: eigenvalues and column-major
-/// eigenvectors, or `None` if the QR iteration did not converge.
-fn symmetric_eigen(m: usize, b: &[f64]) -> Option<(Vec<f64>, Vec<f64>)> {
-    macro_rules! fixed {
-        ($($size:literal),*) => {
-            match m {
-                $($size => {
-                    let matrix = SMatrix::<f64, $size, $size>::from_column_slice(b);
-                    let eigen = SymmetricEigen::<f64, Const<$size>>::try_new(matrix, f64::EPSILON, 30 * $size + 100)?;
-                    return Some((eigen.eigenvalues.as_slice().to_vec(), eigen.eigenvectors.as_slice().to_vec()));
-                })*
-                _ => {}
-            }
-        };
+/// Eigen-decomposition of the symmetric `m x m` matrix stored column-major in `b`, for the
+/// sizes the reduced blocks have ($m = (k - 1)\,$`dim` with $2 \le k \le 4$, $1 \le$ `dim`
+/// $\le 3$): the eigenvalues and the eigenvectors one after the other (`vectors[e * m..][..m]`
+/// is the `e`-th), or `None` if `b` is not finite or the iteration did not converge.
+fn reduced_eigen(m: usize, b: &[f64]) -> Option<([f64; 9], [f64; 81])> {
+    fn fixed<const M: usize>(b: &[f64]) -> Option<([f64; 9], [f64; 81])> {
+        let a: [[f64; M]; M] = std::array::from_fn(|col| std::array::from_fn(|row| b[col * M + row]));
+        let (values, vectors) = symmetric_eigen(&a)?;
+        let mut out = ([0.0; 9], [0.0; 81]);
+        out.0[..M].copy_from_slice(&values);
+        for (e, vector) in vectors.iter().enumerate() {
+            out.1[e * M..][..M].copy_from_slice(vector);
+        }
+        Some(out)
     }
-    fixed!(1, 2, 3, 4, 6, 9);
-    let eigen = SymmetricEigen::<f64, Dyn>::try_new(DMatrix::from_column_slice(m, m, b), f64::EPSILON, 30 * m + 100)?;
-    Some((eigen.eigenvalues.as_slice().to_vec(), eigen.eigenvectors.as_slice().to_vec()))
+    match m {
+        1 => fixed::<1>(b),
+        2 => fixed::<2>(b),
+        3 => fixed::<3>(b),
+        4 => fixed::<4>(b),
+        6 => fixed::<6>(b),
+        9 => fixed::<9>(b),
+        // No (k, dim) pair gives another size.
+        _ => None,
+    }
 }
 
 /// The shift, relative to the trace, of the positive-definiteness test.
@@ -164,7 +171,7 @@ pub(crate) fn project_reduced<const N: usize>(
     if is_positive_definite(m, &b[..m * m], PD_SHIFT * (0..m).map(|j| b[j * m + j].abs()).sum::<f64>()) {
         return unprojected();
     }
-    let Some((values, vectors)) = symmetric_eigen(m, &b[..m * m]) else {
+    let Some((values, vectors)) = reduced_eigen(m, &b[..m * m]) else {
         return SMatrix::from_element(f64::NAN);
     };
     let map = |lambda: f64| match method {
@@ -177,14 +184,14 @@ pub(crate) fn project_reduced<const N: usize>(
         }
         _ => lambda.abs(),
     };
-    let mapped: Vec<f64> = values.iter().map(|&lambda| map(lambda)).collect();
-    if mapped == values {
+    let mapped = values.map(map);
+    if mapped[..m] == values[..m] {
         return unprojected();
     }
     // W = Qᵀ V (N x m): W[(i, c), e] = Σ_r h[r][i] V[(r, c), e]; result = W diag(μ) Wᵀ.
     let mut result = SMatrix::<f64, N, N>::zeros();
     let mut w = [0.0; N];
-    for (e, &mu) in mapped.iter().enumerate() {
+    for (e, &mu) in mapped[..m].iter().enumerate() {
         if mu == 0.0 {
             continue;
         }
