@@ -3,7 +3,7 @@
 
 use nalgebra::SMatrix;
 
-use super::small_symmetric_eigen::symmetric_eigen;
+use super::symmetric_eigen::small_eigen;
 use super::{PSDProjectionMethod, project_to_psd};
 
 /// The Helmert basis of the vectors of $\mathbb{R}^K$ orthogonal to $(1, \dots, 1)$: row
@@ -19,33 +19,6 @@ pub(crate) fn helmert(k: usize) -> [[f64; 4]; 3] {
         row[r + 1] = -((r + 1) as f64) * scale;
     }
     h
-}
-
-/// Eigen-decomposition of the symmetric `m x m` matrix stored column-major in `b`, for the
-/// sizes the reduced blocks have ($m = (k - 1)\,$`dim` with $2 \le k \le 4$, $1 \le$ `dim`
-/// $\le 3$): the eigenvalues and the eigenvectors one after the other (`vectors[e * m..][..m]`
-/// is the `e`-th), or `None` if `b` is not finite or the iteration did not converge.
-fn reduced_eigen(m: usize, b: &[f64]) -> Option<([f64; 9], [f64; 81])> {
-    fn fixed<const M: usize>(b: &[f64]) -> Option<([f64; 9], [f64; 81])> {
-        let a: [[f64; M]; M] = std::array::from_fn(|col| std::array::from_fn(|row| b[col * M + row]));
-        let (values, vectors) = symmetric_eigen(&a)?;
-        let mut out = ([0.0; 9], [0.0; 81]);
-        out.0[..M].copy_from_slice(&values);
-        for (e, vector) in vectors.iter().enumerate() {
-            out.1[e * M..][..M].copy_from_slice(vector);
-        }
-        Some(out)
-    }
-    match m {
-        1 => fixed::<1>(b),
-        2 => fixed::<2>(b),
-        3 => fixed::<3>(b),
-        4 => fixed::<4>(b),
-        6 => fixed::<6>(b),
-        9 => fixed::<9>(b),
-        // No (k, dim) pair gives another size.
-        _ => None,
-    }
 }
 
 /// The shift, relative to the trace, of the positive-definiteness test.
@@ -171,7 +144,7 @@ pub(crate) fn project_reduced<const N: usize>(
     if is_positive_definite(m, &b[..m * m], PD_SHIFT * (0..m).map(|j| b[j * m + j].abs()).sum::<f64>()) {
         return unprojected();
     }
-    let Some((values, vectors)) = reduced_eigen(m, &b[..m * m]) else {
+    let Some((values, vectors)) = small_eigen(m, &b[..m * m]) else {
         return SMatrix::from_element(f64::NAN);
     };
     let map = |lambda: f64| match method {
@@ -195,7 +168,7 @@ pub(crate) fn project_reduced<const N: usize>(
         if mu == 0.0 {
             continue;
         }
-        let v = &vectors[e * m..][..m];
+        let v = &vectors[e][..m];
         for i in 0..k {
             for c in 0..dim {
                 let mut sum = 0.0;

@@ -9,10 +9,11 @@ const LARGEST_FIXED: usize = 12;
 
 /// Eigenvalues and eigenvectors of a matrix of at most [`LARGEST_FIXED`] rows: `vectors[e]`
 /// (its first n entries) belongs to `values[e]`.
-type Small = ([f64; LARGEST_FIXED], [[f64; LARGEST_FIXED]; LARGEST_FIXED]);
+pub(crate) type Small = ([f64; LARGEST_FIXED], [[f64; LARGEST_FIXED]; LARGEST_FIXED]);
 
-/// [`symmetric_eigen`] of the symmetric `n x n` matrix `a` (column-major), `n <= 12`.
-fn small_eigen(n: usize, a: &[f64]) -> Option<Small> {
+/// [`symmetric_eigen`] of the symmetric `n x n` matrix `a` (column-major): `None` if it did
+/// not converge, or if `n` is 0 or above [`LARGEST_FIXED`].
+pub(crate) fn small_eigen(n: usize, a: &[f64]) -> Option<Small> {
     fn run<const M: usize>(a: &[f64]) -> Option<Small> {
         let matrix: [[f64; M]; M] = std::array::from_fn(|col| std::array::from_fn(|row| a[col * M + row]));
         let (values, vectors) = symmetric_eigen(&matrix)?;
