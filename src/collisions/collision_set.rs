@@ -243,11 +243,10 @@ impl<'a> Context<'a> {
 /// fails would be dropped by them, so it is never listed.
 impl PairFilter for Context<'_> {
     fn vertex_vertex(&self, vertex0: usize, vertex1: usize) -> bool {
-        let distance = match self.mesh.dim() {
-            2 => self.vertex_vertex_distance::<2>(vertex0, vertex1),
-            _ => self.vertex_vertex_distance::<3>(vertex0, vertex1),
-        };
-        self.is_active(distance)
+        match self.mesh.dim() {
+            2 => self.point_point_active::<2>(vertex0, vertex1),
+            _ => self.point_point_active::<3>(vertex0, vertex1),
+        }
     }
     fn edge_vertex(&self, edge: usize, vertex: usize) -> bool {
         let (_, distance) = match self.mesh.dim() {

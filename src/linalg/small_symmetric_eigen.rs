@@ -182,16 +182,22 @@ fn qr_step<const M: usize>(d: &mut [f64; M], e: &mut [f64; M], q: &mut [[f64; M]
         // no square root.
         let r2 = x * x + z * z;
         let r = r2.sqrt();
-        let (c, s) = if r == 0.0 { (1.0, 0.0) } else { (x / r, z / r) };
         if k > low {
             e[k - 1] = r;
         }
         let next = d[k + 1];
-        let (xz, xx, zz) = (x * z, x * x, z * z);
-        let inverse = if r == 0.0 { 0.0 } else { 1.0 / r2 };
-        d[k] = if r == 0.0 { a } else { (xx * a + 2.0 * xz * b + zz * next) * inverse };
-        x = if r == 0.0 { b } else { (xz * (next - a) + (xx - zz) * b) * inverse };
-        a = if r == 0.0 { next } else { (zz * a - 2.0 * xz * b + xx * next) * inverse };
+        // The new (k, k), (k + 1, k) and (k + 1, k + 1); r = 0 (x = z = 0) is the identity.
+        let (c, s, top, off, bottom) = if r == 0.0 {
+            (1.0, 0.0, a, b, next)
+        } else {
+            let (xz, xx, zz) = (x * z, x * x, z * z);
+            let inverse = 1.0 / r2;
+            let top = (xx * a + 2.0 * xz * b + zz * next) * inverse;
+            let off = (xz * (next - a) + (xx - zz) * b) * inverse;
+            (x / r, z / r, top, off, (zz * a - 2.0 * xz * b + xx * next) * inverse)
+        };
+        d[k] = top;
+        (x, a) = (off, bottom);
         if k + 1 < high {
             // The bulge at (k, k + 2), and what is left of (k + 1, k + 2).
             let below = e[k + 1];
