@@ -8,7 +8,7 @@ use std::ops::Range;
 use rayon::prelude::*;
 
 use super::grid::{Grid, counting_sort_by_slot};
-use super::pairs::{JoinedBoxes, collect_pairs};
+use super::pairs::{JoinedBoxes, collect_pairs_with};
 use super::{Aabb, BoxPairs, BroadPhase, SweepAndPrune, mask_of_verdicts};
 
 /// A uniform grid (cell size: twice the mean largest side of the boxes).
@@ -35,29 +35,42 @@ impl BroadPhase for HashGrid {
         let Some(cells) = SortedCells::new(JoinedBoxes::new(pairs), targets, within) else {
             return SweepAndPrune.sorted_overlapping_pairs(pairs, keep);
         };
-        collect_pairs(queries.len(), 64, |i, out| {
-            let group = out.len();
-            // Within one set, only the entries after the query's own: a cell's entries ascend
-            // by id, so those are the boxes of higher id.
-            let mut own_entries = within.then(|| cells.entries_of(i));
-            cells.for_each_offered(
-                &queries[i],
-                |key| {
-                    let cell = cells.cell(key);
-                    match &mut own_entries {
-                        Some(own) => own.next().expect("one entry per cell the box touches") + 1..cell.end,
-                        None => cell,
-                    }
-                },
-                |j| {
-                    if queries[i].overlaps(&targets[j]) && keep(i, j) {
-                        out.push([i, j]);
-                    }
-                },
-            );
-            // One query's pairs, found cell by cell, in order of the partner.
-            out[group..].sort_unstable();
-        })
+        collect_pairs_with(
+            queries.len(),
+            64,
+            || [[0_usize; 2]; 64],
+            |i, found, out| {
+                let group = out.len();
+                let mut num_found = 0;
+                // Within one set, only the entries after the query's own: a cell's entries ascend
+                // by id, so those are the boxes of higher id.
+                let mut own_entries = within.then(|| cells.entries_of(i));
+                cells.for_each_offered(
+                    &queries[i],
+                    |key| {
+                        let cell = cells.cell(key);
+                        match &mut own_entries {
+                            Some(own) => own.next().expect("one entry per cell the box touches") + 1..cell.end,
+                            None => cell,
+                        }
+                    },
+                    |j| {
+                        // Written, then counted only if kept: most offered pairs share a vertex
+                        // and are rejected, so a branch on the verdict would often mispredict.
+                        let kept = queries[i].overlaps(&targets[j]) && keep(i, j);
+                        found[num_found] = [i, j];
+                        num_found += usize::from(kept);
+                        if num_found == found.len() {
+                            out.extend_from_slice(found);
+                            num_found = 0;
+                        }
+                    },
+                );
+                out.extend_from_slice(&found[..num_found]);
+                // One query's pairs, found cell by cell, in order of the partner.
+                out[group..].sort_unstable();
+            },
+        )
     }
 }
 

@@ -120,10 +120,7 @@ where
 
         let pairs = method.sorted_overlapping_pairs(BoxPairs::Within(mesh.edge_boxes), &|i, j| {
             let ([a0, a1], [b0, b1]) = (edges[i], edges[j]);
-            a0 != b0
-                && a0 != b1
-                && a1 != b0
-                && a1 != b1
+            ((a0 != b0) & (a0 != b1) & (a1 != b0) & (a1 != b1))
                 && (can_collide(a0, b0) || can_collide(a0, b1) || can_collide(a1, b0) || can_collide(a1, b1))
                 && filter.edge_edge(i, j)
         });
@@ -134,7 +131,7 @@ where
             BoxPairs::Between(mesh.face_boxes, mesh.vertex_boxes),
             &|face_id, vertex_id| {
                 let face: [usize; 3] = faces[face_id];
-                !face.contains(&vertex_id)
+                ((face[0] != vertex_id) & (face[1] != vertex_id) & (face[2] != vertex_id))
                     && face.iter().any(|&f| can_collide(vertex_id, f))
                     && filter.face_vertex(face_id, vertex_id)
             },
