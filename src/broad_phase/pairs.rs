@@ -24,7 +24,8 @@ where
         .into_par_iter()
         .with_min_len(min_tasks_per_job.max(1))
         .fold(
-            || (init(), Vec::new()),
+            // Boxed, so a large scratch state is not copied as the fold hands it from task to task.
+            || (Box::new(init()), Vec::new()),
             |(mut state, mut out), t| {
                 task(t, &mut state, &mut out);
                 (state, out)
