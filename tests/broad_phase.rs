@@ -388,6 +388,19 @@ fn every_method_equals_brute_force_on_the_shared_meshes() {
 }
 
 #[test]
+fn the_hash_grid_is_the_same_in_pools_of_any_size() {
+    // The hash grid's counting sort splits its cells into one run per thread of the pool.
+    let mesh = shared_ply("bunny.ply");
+    let reference = build(&mesh, None, 1e-3, BroadPhaseMethod::BruteForce);
+    for threads in [1, 3, 7] {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a pool");
+        let candidates = pool.install(|| build(&mesh, None, 1e-3, BroadPhaseMethod::HashGrid));
+        assert_eq!(candidates.ee, reference.ee, "{threads} threads: edge-edge");
+        assert_eq!(candidates.fv, reference.fv, "{threads} threads: face-vertex");
+    }
+}
+
+#[test]
 fn the_user_filter_keeps_pairs_with_any_vertex_pair_that_can_collide() {
     let mut rng = Rng(5);
     // Vertices in three groups of 16 consecutive ones (mostly whole elements); only vertices

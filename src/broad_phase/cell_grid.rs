@@ -148,7 +148,7 @@ impl CellGrid {
             .flatten_iter()
             .collect();
         let mut entries = vec![0_u32; keyed.len()];
-        self.cell_starts = counting_sort_by_slot(&keyed, num_cells, |k, _, entry| entries[k] = entry);
+        self.cell_starts = counting_sort_by_slot(&keyed, num_cells, |k, entry| entries[k] = entry);
         self.entries = entries;
     }
 }

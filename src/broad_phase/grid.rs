@@ -18,15 +18,9 @@ pub(crate) struct Grid<const DIM: usize> {
     last: [i64; DIM],
 }
 
-/// A stable counting sort of (slot, item) pairs by slot (below `num_slots`): calls
-/// `place(position, index, item)` for the pairs in order, `position` being the item's place in
-/// slot order and `index` its place in `keyed`, and returns where each slot's items start
-/// (`num_slots + 1` entries). The grids sort their entries by cell with it.
-pub(crate) fn counting_sort_by_slot<T: Copy>(
-    keyed: &[(u32, T)],
-    num_slots: usize,
-    mut place: impl FnMut(usize, usize, T),
-) -> Vec<u32> {
+/// Where each slot's items start in a stable counting sort of (slot, item) pairs by slot
+/// (below `num_slots`): `num_slots + 1` entries, the last being the number of pairs.
+pub(crate) fn slot_starts<T>(keyed: &[(u32, T)], num_slots: usize) -> Vec<u32> {
     let mut starts = vec![0_u32; num_slots + 1];
     for &(slot, _) in keyed {
         starts[slot as usize + 1] += 1;
@@ -34,10 +28,22 @@ pub(crate) fn counting_sort_by_slot<T: Copy>(
     for c in 1..starts.len() {
         starts[c] += starts[c - 1];
     }
+    starts
+}
+
+/// A stable counting sort of (slot, item) pairs by slot (below `num_slots`): calls
+/// `place(position, item)` for the pairs in order, `position` being the item's place in slot
+/// order, and returns [`slot_starts`].
+pub(crate) fn counting_sort_by_slot<T: Copy>(
+    keyed: &[(u32, T)],
+    num_slots: usize,
+    mut place: impl FnMut(usize, T),
+) -> Vec<u32> {
+    let starts = slot_starts(keyed, num_slots);
     let mut cursor = starts.clone();
-    for (index, &(slot, item)) in keyed.iter().enumerate() {
+    for &(slot, item) in keyed {
         let next = &mut cursor[slot as usize];
-        place(*next as usize, index, item);
+        place(*next as usize, item);
         *next += 1;
     }
     starts

@@ -4,10 +4,11 @@
 //! in the grid and tests the boxes after its own entry in each of its cells.
 
 use std::ops::Range;
+use std::sync::atomic::{AtomicU32, Ordering};
 
 use rayon::prelude::*;
 
-use super::grid::{Grid, counting_sort_by_slot};
+use super::grid::{Grid, slot_starts};
 use super::pairs::{JoinedBoxes, collect_pairs_with};
 use super::{Aabb, BoxPairs, BroadPhase, SweepAndPrune, mask_of_verdicts};
 
@@ -98,6 +99,26 @@ fn lane(x: f64, origin: f64) -> f32 {
     (x - origin) as f32
 }
 
+/// Slot boundaries `0 = b_0 <= b_1 <= ... <= b_n = num_slots` cutting the slots into `n` runs
+/// of about as many entries each (`cell_starts` as a counting sort gives them).
+fn split_by_slots(cell_starts: &[u32], n: usize) -> Vec<usize> {
+    let num_slots = cell_starts.len() - 1;
+    let total = u64::from(cell_starts[num_slots]);
+    let n = n.max(1) as u64;
+    let mut bounds: Vec<usize> =
+        (0..n).map(|t| cell_starts.partition_point(|&start| u64::from(start) * n < t * total).min(num_slots)).collect();
+    bounds[0] = 0;
+    bounds.push(num_slots);
+    bounds
+}
+
+/// The first `len` items of `slice`, which keeps the rest.
+fn take_front<'a, T>(slice: &mut &'a mut [T], len: usize) -> &'a mut [T] {
+    let (front, rest) = std::mem::take(slice).split_at_mut(len);
+    *slice = rest;
+    front
+}
+
 /// The slot of cell `key` in [`SortedCells::cell_starts`]: the cell's number when every cell
 /// has one (`occupied` is `None`), else its place among the `occupied` cells, if there.
 #[inline]
@@ -126,9 +147,10 @@ struct SortedCells<const DIM: usize> {
     upper: [Vec<f32>; DIM],
     /// When the targets are queried against themselves: target `i`'s entries, in the order
     /// [`Grid::for_each_cell`] visits its cells, are
-    /// `own_entries[entries_start[i]..entries_start[i + 1]]`.
+    /// `own_entries[entries_start[i]..entries_start[i + 1]]` (atomic, as the sort's tasks each
+    /// fill their own scattered entries of it).
     entries_start: Vec<u32>,
-    own_entries: Vec<u32>,
+    own_entries: Vec<AtomicU32>,
 }
 
 impl<const DIM: usize> SortedCells<DIM> {
@@ -179,32 +201,58 @@ impl<const DIM: usize> SortedCells<DIM> {
             })
             .flatten_iter()
             .collect();
-        u32::try_from(keyed.len()).ok()?;
-        // Counting sort of the packed entries (stable, so each cell's ids ascend), with the
-        // boxes as lanes written alongside from the targets' lanes, computed in parallel.
-        let origin = grid.origin();
-        let target_lanes: Vec<Lanes<DIM>> = targets.par_iter().map(|aabb| Lanes::new(aabb, origin)).collect();
-        let total = keyed.len();
+        let total = u32::try_from(keyed.len()).ok()? as usize;
+        // A stable counting sort of the packed entries by slot (so each cell's ids ascend), the
+        // boxes' lanes written alongside.
+        let cell_starts = slot_starts(&keyed, num_slots);
         let mut entries = vec![0_u32; total];
         let mut lower: [Vec<f32>; DIM] = std::array::from_fn(|_| vec![0.0; total]);
         let mut upper: [Vec<f32>; DIM] = std::array::from_fn(|_| vec![0.0; total]);
         let (mut entries_start, mut own_entries) = (Vec::new(), Vec::new());
         if record_own_entries {
             entries_start = vec![0_u32; targets.len() + 1];
-            own_entries = vec![0_u32; total];
-        }
-        let cell_starts = counting_sort_by_slot(&keyed, num_slots, |k, index, entry| {
-            entries[k] = entry;
-            let id = (entry >> DIM) as usize;
-            let lanes = &target_lanes[id];
-            for axis in 0..DIM {
-                lower[axis][k] = lanes.lower[axis];
-                upper[axis][k] = lanes.upper[axis];
+            for (index, &(_, entry)) in keyed.iter().enumerate() {
+                // The last entry of a target so far ends its entries.
+                entries_start[(entry >> DIM) as usize + 1] = index as u32 + 1;
             }
-            if record_own_entries {
-                own_entries[index] = k as u32;
-                // The last entry of target `id` so far ends its entries.
-                entries_start[id + 1] = index as u32 + 1;
+            own_entries = (0..total).map(|_| AtomicU32::new(0)).collect();
+        }
+        // One task per run of slots holding about as many entries as the others: each writes
+        // its own part of the arrays, reading every keyed entry and placing those of its slots.
+        let origin = grid.origin();
+        let parts = split_by_slots(&cell_starts, rayon::current_num_threads().min(total / 4096 + 1));
+        let mut rest_entries = entries.as_mut_slice();
+        let mut rest_lower = lower.each_mut().map(|v| v.as_mut_slice());
+        let mut rest_upper = upper.each_mut().map(|v| v.as_mut_slice());
+        let pieces: Vec<_> = parts
+            .windows(2)
+            .map(|bounds| {
+                let slots = bounds[0]..bounds[1];
+                let len = (cell_starts[slots.end] - cell_starts[slots.start]) as usize;
+                let lower = rest_lower.each_mut().map(|slice| take_front(slice, len));
+                let upper = rest_upper.each_mut().map(|slice| take_front(slice, len));
+                (slots, take_front(&mut rest_entries, len), lower, upper)
+            })
+            .collect();
+        pieces.into_par_iter().for_each(|(slots, entries, lower, upper)| {
+            let first = cell_starts[slots.start];
+            let mut cursor = cell_starts[slots.clone()].to_vec();
+            for (index, &(slot, entry)) in keyed.iter().enumerate() {
+                let Some(next) = (slot as usize).checked_sub(slots.start).and_then(|c| cursor.get_mut(c)) else {
+                    continue;
+                };
+                let k = *next;
+                *next += 1;
+                let local = (k - first) as usize;
+                entries[local] = entry;
+                let lanes = Lanes::new(&targets[(entry >> DIM) as usize], origin);
+                for axis in 0..DIM {
+                    lower[axis][local] = lanes.lower[axis];
+                    upper[axis][local] = lanes.upper[axis];
+                }
+                if record_own_entries {
+                    own_entries[index].store(k, Ordering::Relaxed);
+                }
             }
         });
         Some(Self { grid, cell_starts, occupied, entries, lower, upper, entries_start, own_entries })
@@ -223,7 +271,7 @@ impl<const DIM: usize> SortedCells<DIM> {
     /// visits them (recorded only when the grid was built to query its own targets).
     fn entries_of(&self, i: usize) -> impl Iterator<Item = usize> + '_ {
         let range = self.entries_start[i] as usize..self.entries_start[i + 1] as usize;
-        self.own_entries[range].iter().map(|&k| k as usize)
+        self.own_entries[range].iter().map(|k| k.load(Ordering::Relaxed) as usize)
     }
 
     /// `visit(j)` for every target `j` whose entry, among `entries(key)` of each cell `key`
