@@ -105,9 +105,9 @@ fn split_by_slots(cell_starts: &[u32], n: usize) -> Vec<usize> {
     let num_slots = cell_starts.len() - 1;
     let total = u64::from(cell_starts[num_slots]);
     let n = n.max(1) as u64;
+    // For t = 0 no start is below 0, so the first boundary is 0.
     let mut bounds: Vec<usize> =
         (0..n).map(|t| cell_starts.partition_point(|&start| u64::from(start) * n < t * total).min(num_slots)).collect();
-    bounds[0] = 0;
     bounds.push(num_slots);
     bounds
 }

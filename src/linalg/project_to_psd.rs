@@ -26,7 +26,6 @@ where
 {
     match method {
         PSDProjectionMethod::None => a.clone(),
-        PSDProjectionMethod::Clamp => map_eigenvalues(a, |lambda| if lambda < 0.0 { 0.0 } else { lambda }),
-        PSDProjectionMethod::Abs => map_eigenvalues(a, f64::abs),
+        _ => map_eigenvalues(a, |lambda| method.map_eigenvalue(lambda)),
     }
 }

@@ -111,21 +111,20 @@ pub(crate) fn project_to_psd_translation_invariant<const N: usize>(
             }
         }
     }
-    project_reduced(&mut b[..m * m], k, dim, method, || lower)
+    project_reduced(&mut b[..m * m], k, dim, method, lower)
 }
 
 /// The projection of a translation-invariant Hessian $a$ of `k` points in `dim` dimensions
 /// from its reduced block $B = Q a Q^T$ (`b`, `m x m` column-major, $m = (k - 1)$ `dim`,
-/// symmetric to rounding; [`project_to_psd_translation_invariant`]); `unprojected()` is $a$
-/// (symmetric), called only if the projection leaves it unchanged, so that a caller can
-/// build the reduced block without $a$ (from a factor of it) and build $a$ only when needed.
+/// symmetric to rounding; [`project_to_psd_translation_invariant`]); `unprojected` is $a$
+/// (symmetric), returned if the projection leaves it unchanged.
 /// `method` must not be [`PSDProjectionMethod::None`] and `b` must be finite.
 pub(crate) fn project_reduced<const N: usize>(
     b: &mut [f64],
     k: usize,
     dim: usize,
     method: PSDProjectionMethod,
-    unprojected: impl FnOnce() -> SMatrix<f64, N, N>,
+    unprojected: SMatrix<f64, N, N>,
 ) -> SMatrix<f64, N, N> {
     let m = (k - 1) * dim;
     let h = helmert(k);
@@ -142,24 +141,14 @@ pub(crate) fn project_reduced<const N: usize>(
     // PSD matrices whose zero eigenvalues came out of rounding a little negative (an element at
     // rest), which the projection would move by less than that.
     if is_positive_definite(m, &b[..m * m], PD_SHIFT * (0..m).map(|j| b[j * m + j].abs()).sum::<f64>()) {
-        return unprojected();
+        return unprojected;
     }
     let Some((values, vectors)) = small_eigen(m, &b[..m * m]) else {
         return SMatrix::from_element(f64::NAN);
     };
-    let map = |lambda: f64| match method {
-        PSDProjectionMethod::Clamp => {
-            if lambda < 0.0 {
-                0.0
-            } else {
-                lambda
-            }
-        }
-        _ => lambda.abs(),
-    };
-    let mapped = values.map(map);
+    let mapped = values.map(|lambda| method.map_eigenvalue(lambda));
     if mapped[..m] == values[..m] {
-        return unprojected();
+        return unprojected;
     }
     // W = Qᵀ V (N x m): W[(i, c), e] = Σ_r h[r][i] V[(r, c), e]; result = W diag(μ) Wᵀ.
     let mut result = SMatrix::<f64, N, N>::zeros();

@@ -9,3 +9,21 @@ pub enum PSDProjectionMethod {
     /// Negative eigenvalues are flipped to their absolute value.
     Abs,
 }
+
+impl PSDProjectionMethod {
+    /// What the projection makes of an eigenvalue `lambda`.
+    #[inline]
+    pub(crate) fn map_eigenvalue(self, lambda: f64) -> f64 {
+        match self {
+            PSDProjectionMethod::None => lambda,
+            PSDProjectionMethod::Clamp => {
+                if lambda < 0.0 {
+                    0.0
+                } else {
+                    lambda
+                }
+            }
+            PSDProjectionMethod::Abs => lambda.abs(),
+        }
+    }
+}
