@@ -9,7 +9,7 @@ use std::sync::atomic::{AtomicU32, Ordering};
 use rayon::prelude::*;
 
 use super::grid::{Grid, slot_starts};
-use super::pairs::{JoinedBoxes, collect_pairs_with};
+use super::pairs::{JoinedBoxes, collect_pairs_with, take_front};
 use super::{Aabb, BoxPairs, BroadPhase, SweepAndPrune, mask_of_verdicts};
 
 /// A uniform grid (cell size: twice the mean largest side of the boxes).
@@ -110,13 +110,6 @@ fn split_by_slots(cell_starts: &[u32], n: usize) -> Vec<usize> {
         (0..n).map(|t| cell_starts.partition_point(|&start| u64::from(start) * n < t * total).min(num_slots)).collect();
     bounds.push(num_slots);
     bounds
-}
-
-/// The first `len` items of `slice`, which keeps the rest.
-fn take_front<'a, T>(slice: &mut &'a mut [T], len: usize) -> &'a mut [T] {
-    let (front, rest) = std::mem::take(slice).split_at_mut(len);
-    *slice = rest;
-    front
 }
 
 /// The slot of cell `key` in [`SortedCells::cell_starts`]: the cell's number when every cell

@@ -34,11 +34,20 @@ where
         .map(|(_, out)| out)
         .collect();
     let total = parts.iter().map(Vec::len).sum();
-    let mut pairs = Vec::with_capacity(total);
-    for part in parts {
-        pairs.extend_from_slice(&part);
-    }
+    // Copied in parallel: the output's fresh pages fault in as they are first written, and
+    // on one thread those faults and the copy left the other workers idle.
+    let mut pairs = vec![[0, 0]; total];
+    let mut rest = pairs.as_mut_slice();
+    let copies: Vec<_> = parts.iter().map(|part| (take_front(&mut rest, part.len()), part)).collect();
+    copies.into_par_iter().for_each(|(to, part)| to.copy_from_slice(part));
     pairs
+}
+
+/// The first `len` items of `slice`, which keeps the rest.
+pub(crate) fn take_front<'a, T>(slice: &mut &'a mut [T], len: usize) -> &'a mut [T] {
+    let (front, rest) = std::mem::take(slice).split_at_mut(len);
+    *slice = rest;
+    front
 }
 
 /// The pairs in lexicographic order, by a counting sort on the first index (below
