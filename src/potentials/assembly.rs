@@ -154,8 +154,8 @@ where
 }
 
 /// A dense gradient summed from local gradients over several stencil lists in one parallel
-/// region (as [`ValueSum`]): the jobs' local gradients are computed in parallel, then
-/// scattered on the calling thread in list order, so the result is the same however the
+/// region (as [`ValueSum`]): the jobs' local gradients are computed in parallel and
+/// scattered by one thread at a time in list order, so the result is the same however the
 /// work was split (and the same as adding each local gradient in turn).
 pub struct GradientSum<'a> {
     jobs: Vec<Box<dyn GradientJob + 'a>>,
@@ -190,13 +190,32 @@ impl<'a> GradientSum<'a> {
             }
             return;
         }
-        let mut locals = Vec::new();
-        self.jobs.par_iter().with_max_len(1).map(|job| job.compute()).collect_into_vec(&mut locals);
-        for (job, locals) in self.jobs.iter().zip(&locals) {
-            job.scatter(locals, gradient);
+        // In stages: while the threads compute one stage's local gradients, one of them
+        // scatters the stage before, so the sequential scatter overlaps the parallel work.
+        let scatter = |jobs: &[Box<dyn GradientJob + 'a>], locals: &[Vec<f64>], gradient: &mut [f64]| {
+            for (job, locals) in jobs.iter().zip(locals) {
+                job.scatter(locals, gradient);
+            }
+        };
+        let (mut done, mut locals): (&[Box<dyn GradientJob + 'a>], Vec<Vec<f64>>) = (&[], Vec::new());
+        for stage in self.jobs.chunks(self.jobs.len().div_ceil(GRADIENT_STAGES)) {
+            let ((), computed) = rayon::join(
+                || scatter(done, &locals, gradient),
+                || {
+                    let mut computed = Vec::new();
+                    stage.par_iter().with_max_len(1).map(|job| job.compute()).collect_into_vec(&mut computed);
+                    computed
+                },
+            );
+            (done, locals) = (stage, computed);
         }
+        scatter(done, &locals, gradient);
     }
 }
+
+/// The stages of [`GradientSum::add_to`]: the last stage's scatter runs alone, and each stage
+/// ends in a wait for the slower side.
+const GRADIENT_STAGES: usize = 4;
 
 impl Default for GradientSum<'_> {
     fn default() -> Self {
