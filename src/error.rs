@@ -54,7 +54,17 @@ pub enum Error {
         /// Why it stopped, with the numbers that tell.
         reason: String,
     },
-    /// A mesh file could not be read: it is missing, truncated or malformed.
+    /// A file could not be opened, read or written (missing, a directory, no permission...).
+    #[error("{path}: {reason}")]
+    FileAccess {
+        /// The file's path.
+        path: String,
+        /// What the system reported.
+        reason: String,
+        /// The system's error number, if any (Python raises the matching `OSError` subclass).
+        os_error: Option<i32>,
+    },
+    /// A mesh file was read but is truncated or malformed.
     #[error("{path}: {reason}")]
     MeshFile {
         /// The file's path (or `<memory>` for bytes parsed directly).

@@ -104,6 +104,9 @@ fn encode_ply(mesh: &TriangleMesh, format: &str) -> Vec<u8> {
     for _ in 0..2 {
         put!(0i32);
         put!(1i32);
+        if format == "ascii" {
+            out.push(b'\n');
+        }
     }
     out
 }
@@ -197,7 +200,10 @@ fn writing_a_malformed_surface_or_to_a_bad_path_is_an_error() {
     ragged.vertices.pop();
     assert!(matches!(io::format_ply(&ragged, false), Err(Error::Shape { .. })));
     assert_mesh_file_error(io::write_mesh(std::env::temp_dir().join("diffipc-cube.stl"), &cube), "unknown mesh format");
-    assert_mesh_file_error(io::write_ply("/nonexistent-directory/cube.ply", &cube, true), "cannot write");
+    assert!(matches!(
+        io::write_ply("/nonexistent-directory/cube.ply", &cube, true),
+        Err(Error::FileAccess { reason, .. }) if reason.contains("cannot write")
+    ));
 }
 
 fn assert_mesh_file_error<T: std::fmt::Debug>(result: diffipc::Result<T>, needle: &str) {
@@ -235,17 +241,111 @@ fn malformed_ply_files_are_errors_not_panics() {
     let huge = b"ply\nformat binary_little_endian 1.0\nelement vertex 1000000000000000000\nproperty double x\n\
                  property double y\nproperty double z\nend_header\n";
     assert_mesh_file_error(io::parse_ply(huge), "truncated");
-    assert!(
-        matches!(io::read_ply(data("no-such-file.ply")), Err(Error::MeshFile { path, .. }) if path.ends_with("no-such-file.ply"))
-    );
+    // A missing file is an access error with the system's error number (Python: FileNotFoundError).
+    assert!(matches!(
+        io::read_ply(data("no-such-file.ply")),
+        Err(Error::FileAccess { path, os_error: Some(_), .. }) if path.ends_with("no-such-file.ply")
+    ));
     assert_mesh_file_error(io::read_mesh("mesh.stl"), "unknown mesh format");
+}
+
+/// The ASCII PLY triangle of `faces` (rows after the header) over three vertices.
+fn ascii_triangle_ply(faces: &str, face_count: usize) -> String {
+    format!(
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n\
+         element face {face_count}\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n{faces}"
+    )
+}
+
+#[test]
+fn ply_data_that_disagrees_with_its_header_is_an_error() {
+    // A face row with more values than its list length says, found on its line.
+    assert_mesh_file_error(io::parse_ply(ascii_triangle_ply("3 0 1 2 2\n", 1).as_bytes()), "face 0: its line has more");
+    // Data left after the declared elements: a face count too small, or garbage.
+    assert_mesh_file_error(
+        io::parse_ply(ascii_triangle_ply("3 0 1 2\n3 0 2 1\n", 1).as_bytes()),
+        "follow the elements",
+    );
+    assert_mesh_file_error(io::parse_ply(ascii_triangle_ply("3 0 1 2\nend\n", 1).as_bytes()), "follow the elements");
+    // A value outside its declared type.
+    assert_mesh_file_error(io::parse_ply(ascii_triangle_ply("300 0 1 2\n", 1).as_bytes()), "declared type uchar");
+    // The index is reported against the file's face number (before triangulation).
+    assert_mesh_file_error(
+        io::parse_ply(ascii_triangle_ply("4 0 1 2 0\n3 0 1 5\n", 2).as_bytes()),
+        "face 1: refers to vertex 5, but the file has 3 vertices",
+    );
+    // Trailing whitespace is fine, and a row may span lines.
+    let mesh = io::parse_ply(ascii_triangle_ply("3 0\n1 2  \n\n \n", 1).as_bytes()).unwrap();
+    assert_eq!(mesh.faces, vec![[0, 1, 2]]);
+    // Binary: bytes past the declared data.
+    let cube = io::read_ply(data("cube.ply")).unwrap();
+    let mut binary = io::format_ply(&cube, true).unwrap();
+    assert_eq!(io::parse_ply(&binary).unwrap(), cube);
+    binary.extend_from_slice(b"\n");
+    assert_eq!(io::parse_ply(&binary).unwrap(), cube, "a final newline is allowed");
+    binary.extend_from_slice(&[7, 0, 0, 0]);
+    assert_mesh_file_error(io::parse_ply(&binary), "5 bytes of data follow");
+}
+
+#[test]
+fn ply_and_obj_files_with_a_byte_order_mark_or_old_mac_line_endings_read() {
+    let ply = ascii_triangle_ply("3 0 1 2\n", 1);
+    let expected = io::parse_ply(ply.as_bytes()).unwrap();
+    assert_eq!(expected.faces, vec![[0, 1, 2]]);
+    let with_bom = [b"\xef\xbb\xbf".as_slice(), ply.as_bytes()].concat();
+    assert_eq!(io::parse_ply(&with_bom).unwrap(), expected);
+    assert_eq!(io::parse_ply(ply.replace('\n', "\r").as_bytes()).unwrap(), expected);
+    assert_eq!(io::parse_ply(ply.replace('\n', "\r\n").as_bytes()).unwrap(), expected);
+    // A binary body after a `\r\n` header whose first byte is 10 (a newline) is data.
+    let cube = io::read_ply(data("cube.ply")).unwrap();
+    let binary = io::format_ply(&cube, true).unwrap();
+    let split = binary.windows(11).position(|w| w == b"end_header\n").unwrap() + 11;
+    let header = String::from_utf8(binary[..split].to_vec()).unwrap().replace('\n', "\r");
+    assert_eq!(io::parse_ply(&[header.as_bytes(), &binary[split..]].concat()).unwrap(), cube);
+
+    let obj = "# exported\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    let expected = io::parse_obj(obj).unwrap();
+    assert_eq!((expected.num_vertices(), expected.faces.clone()), (3, vec![[0, 1, 2]]));
+    assert_eq!(io::parse_obj(&format!("\u{feff}{obj}")).unwrap(), expected);
+    assert_eq!(io::parse_obj(&obj.replace('\n', "\r")).unwrap(), expected);
+    assert_eq!(io::parse_obj(&obj.replace('\n', "\r\n")).unwrap(), expected);
+}
+
+#[test]
+fn ply_triangle_strips_read_and_other_face_lists_are_not_dropped_silently() {
+    // Two strips over a square's 4 corners and a 5th vertex; the second strip is one triangle.
+    let strips = "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\nproperty float z\n\
+                  element tristrips 1\nproperty list int int vertex_indices\nend_header\n\
+                  0 0 0\n1 0 0\n0 1 0\n1 1 0\n2 2 0\n8 0 1 2 3 -1 3 1 4\n";
+    let mesh = io::parse_ply(strips.as_bytes()).unwrap();
+    assert_eq!(mesh.faces, vec![[0, 1, 2], [2, 1, 3], [3, 1, 4]]);
+    // Every triangle of a strip winds the same way (here: all counter-clockwise, +z normal).
+    for &[a, b, c] in &mesh.faces {
+        let p = |i: usize| [mesh.vertices[3 * i], mesh.vertices[3 * i + 1]];
+        let (pa, pb, pc) = (p(a), p(b), p(c));
+        let cross = (pb[0] - pa[0]) * (pc[1] - pa[1]) - (pb[1] - pa[1]) * (pc[0] - pa[0]);
+        assert!(cross > 0.0, "triangle {a} {b} {c}");
+    }
+    let plural = ascii_triangle_ply("3 0 1 2\n", 1).replace("element face", "element faces");
+    assert_mesh_file_error(io::parse_ply(plural.as_bytes()), "element 'faces' has a list 'vertex_indices'");
+}
+
+#[test]
+fn obj_index_errors_name_the_line_and_the_index_as_written() {
+    let text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n";
+    assert_mesh_file_error(io::parse_obj(text), "line 4: face index 4 is out of range: the file has 3 vertices");
+    // Vertices defined after the face that uses them are fine.
+    assert_eq!(io::parse_obj("f 1 2 3\nv 0 0 0\nv 1 0 0\nv 0 1 0\n").unwrap().faces, vec![[0, 1, 2]]);
+    assert_mesh_file_error(
+        io::parse_obj("v 0 0 0\nf 1 2 99999999999999999999\n"),
+        "99999999999999999999 is out of range",
+    );
 }
 
 #[test]
 fn malformed_obj_and_csv_files_are_errors_not_panics() {
     assert_mesh_file_error(io::parse_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"), "start at 1");
     assert_mesh_file_error(io::parse_obj("v 0 0 0\nf -2 1 1\n"), "invalid");
-    assert_mesh_file_error(io::parse_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"), "vertex 3");
     assert_mesh_file_error(io::parse_obj("v 0 0\n"), "3 coordinates");
     assert_mesh_file_error(io::parse_obj("v 0 0 x\n"), "not a number");
     assert_mesh_file_error(io::parse_obj("v 0 0 0\nf a b c\n"), "vertex index");

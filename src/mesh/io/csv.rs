@@ -5,14 +5,14 @@ use std::path::Path;
 
 use crate::error::Result;
 
-use super::{at_path, parse_error, read_bytes};
+use super::{at_path, parse_error, read_bytes, text_lines};
 
 /// The rows of comma- (or whitespace-) separated numbers, skipping blank lines; every row
 /// must have the same number of columns.
 fn parse_rows(text: &str) -> Result<(Vec<f64>, usize)> {
     let mut values = Vec::new();
     let mut columns = None;
-    for (line_index, line) in text.lines().enumerate() {
+    for (line_index, line) in text_lines(text).enumerate() {
         let row: Vec<&str> = line.split(|c: char| c == ',' || c.is_whitespace()).filter(|t| !t.is_empty()).collect();
         if row.is_empty() {
             continue;

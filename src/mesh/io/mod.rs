@@ -50,7 +50,16 @@ pub(crate) fn file_error(path: &Path, reason: impl Into<String>) -> Error {
 }
 
 pub(crate) fn read_bytes(path: &Path) -> Result<Vec<u8>> {
-    std::fs::read(path).map_err(|e| file_error(path, format!("cannot read the file: {e}")))
+    std::fs::read(path).map_err(|e| access_error(path, "cannot read the file", &e))
+}
+
+/// [`Error::FileAccess`] for a failed system call on `path`.
+pub(crate) fn access_error(path: &Path, what: &str, error: &std::io::Error) -> Error {
+    Error::FileAccess {
+        path: path.display().to_string(),
+        reason: format!("{what}: {error}"),
+        os_error: error.raw_os_error(),
+    }
 }
 
 /// Replaces the `<memory>` source name of a parse error with the file's path.
@@ -76,14 +85,9 @@ pub(crate) fn push_fan(faces: &mut Vec<[usize; 3]>, polygon: &[usize], where_: i
     Ok(())
 }
 
-/// Fails at the first face corner `>= num_vertices`.
-pub(crate) fn check_face_indices(faces: &[[usize; 3]], num_vertices: usize) -> Result<()> {
-    for (f, face) in faces.iter().enumerate() {
-        if let Some(&v) = face.iter().find(|&&v| v >= num_vertices) {
-            return Err(parse_error(format!(
-                "triangle {f} refers to vertex {v}, but the file has {num_vertices} vertices"
-            )));
-        }
-    }
-    Ok(())
+/// The lines of `text`, whatever their endings (`\n`, `\r\n`, or the `\r` of old Mac
+/// writers), after a leading UTF-8 byte order mark if any.
+pub(crate) fn text_lines(text: &str) -> impl Iterator<Item = &str> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    text.split('\n').flat_map(|line| line.strip_suffix('\r').unwrap_or(line).split('\r'))
 }

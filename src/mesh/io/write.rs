@@ -9,7 +9,7 @@ use std::path::Path;
 use crate::error::{Error, Result};
 use crate::mesh::{check_indices, check_positions};
 
-use super::{TriangleMesh, file_error};
+use super::{TriangleMesh, access_error, file_error};
 
 /// Fails unless `mesh` holds finite 3D positions and faces whose indices are in range; a PLY
 /// file also stores indices as 32-bit signed integers.
@@ -78,7 +78,7 @@ pub fn format_obj(mesh: &TriangleMesh) -> Result<String> {
 }
 
 fn write_bytes(path: &Path, bytes: &[u8]) -> Result<()> {
-    std::fs::write(path, bytes).map_err(|e| file_error(path, format!("cannot write the file: {e}")))
+    std::fs::write(path, bytes).map_err(|e| access_error(path, "cannot write the file", &e))
 }
 
 /// Writes `mesh` as a PLY file, binary little-endian or ASCII (see [`format_ply`]).

@@ -38,9 +38,10 @@ pub struct MshTetrahedra {
 /// Reads a Gmsh `.msh` file (ASCII 2.2 or 4.1) into a validated [`TetMesh`].
 pub fn read_msh(path: impl AsRef<Path>) -> Result<TetMesh> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|e| Error::MeshFile {
+    let bytes = crate::mesh::io::read_bytes(path)?;
+    let text = String::from_utf8(bytes).map_err(|e| Error::MeshFile {
         path: path.display().to_string(),
-        reason: format!("cannot read the file as text (binary .msh files are not supported): {e}"),
+        reason: format!("the file is not text (binary .msh files are not supported): {e}"),
     })?;
     at_path(path, parse_msh(&text))
 }
