@@ -200,7 +200,7 @@ fn malformed_msh_files_are_errors_that_say_why() {
     assert!(reason(&MSH_4.replace("$Elements\n2 3", "$Elements\n2 4")).contains("announces"));
     assert!(reason(&MSH_2.replace("$EndPhysicalNames\n", "")).contains("never closed"));
     let path = std::env::temp_dir().join("diffipc-no-such-file.msh");
-    assert!(matches!(msh::read_msh(&path), Err(Error::MeshFile { .. })));
+    assert!(matches!(msh::read_msh(&path), Err(Error::FileAccess { os_error: Some(_), .. })));
     // A file whose element is inverted reads but is refused as a mesh.
     let inverted = MSH_2.replace("10 20 5 7", "20 10 5 7");
     assert!(msh::parse_msh(&inverted).expect_err("inverted").to_string().contains("element 0"));

@@ -133,7 +133,9 @@ class Candidates:
         """Removes every candidate."""
     def compute_collision_free_stepsize(self, mesh: CollisionMesh, vertices_t0: ArrayLike, vertices_t1: ArrayLike, min_distance: float = 0.0, narrow_phase_ccd: TightInclusionCCD | AdditiveCCD | None = None) -> float:
         """The earliest time of impact over these candidates (built on swept boxes inflated by at
-        least `min_distance / 2`), 1.0 if there is none: a collision-free step size."""
+        least `min_distance / 2`), 1.0 if there is none: a collision-free step size. The start
+        state is assumed intersection free, as in IPC Toolkit (the free function
+        `compute_collision_free_stepsize` checks it)."""
     @property
     def ee_candidates(self) -> list[EdgeEdgeCandidate]:
         """Edge-edge candidates."""
@@ -146,7 +148,8 @@ class Candidates:
     def fv_candidates(self) -> list[FaceVertexCandidate]:
         """Face-vertex candidates."""
     def is_step_collision_free(self, mesh: CollisionMesh, vertices_t0: ArrayLike, vertices_t1: ArrayLike, min_distance: float = 0.0, narrow_phase_ccd: TightInclusionCCD | AdditiveCCD | None = None) -> bool:
-        """Whether no candidate may come within `min_distance` during the step."""
+        """Whether no candidate may come within `min_distance` during the step (the start state
+        assumed intersection free, as in `compute_collision_free_stepsize` of this class)."""
     def to_array(self, kind: str) -> NDArray[np.int64]:
         """The candidates of one type (`"vv"`, `"ev"`, `"ee"` or `"fv"`) as an (n, 2) int64 array
         of element ids, in canonical (sorted) order; faster than the lists of objects."""
@@ -996,7 +999,8 @@ def write_surface(
 
 def read_mesh(path: str | os.PathLike[str]) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
     """Reads a triangle mesh from a PLY (ASCII or binary, either byte order) or OBJ file:
-    returns (vertices |V| x 3, faces |F| x 3)."""
+    returns (vertices |V| x 3, faces |F| x 3). ValueError on a malformed file, OSError (e.g.
+    FileNotFoundError) when it cannot be read."""
 
 def torus(major_segments: int, minor_segments: int, major_radius: float = 1.0, minor_radius: float = 0.25) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
     """A torus surface of major_segments x minor_segments vertices: (vertices, faces)."""

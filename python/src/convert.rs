@@ -5,7 +5,8 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 /// A core error as a Python exception carrying its message: `RuntimeError` for a solve that
-/// did not converge, `ValueError` for bad input.
+/// did not converge, `OSError` for a file that cannot be opened, read or written,
+/// `ValueError` for bad input.
 pub fn to_py_err(error: diffipc::Error) -> PyErr {
     let message = error.to_string();
     to_py_err_with(&error, message)
@@ -16,6 +17,11 @@ pub fn to_py_err(error: diffipc::Error) -> PyErr {
 pub fn to_py_err_with(error: &diffipc::Error, message: String) -> PyErr {
     match error {
         diffipc::Error::NotConverged { .. } => pyo3::exceptions::PyRuntimeError::new_err(message),
+        // With an error number, OSError picks its subclass (FileNotFoundError, ...).
+        diffipc::Error::FileAccess { os_error: Some(errno), .. } => {
+            pyo3::exceptions::PyOSError::new_err((*errno, message))
+        }
+        diffipc::Error::FileAccess { os_error: None, .. } => pyo3::exceptions::PyOSError::new_err(message),
         _ => PyValueError::new_err(message),
     }
 }

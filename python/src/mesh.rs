@@ -287,7 +287,8 @@ pub fn world_bbox_diagonal_length(vertices: &Bound<'_, PyAny>) -> PyResult<f64> 
 }
 
 /// Reads a triangle mesh from a PLY (ASCII or binary, either byte order) or OBJ file:
-/// returns (vertices |V| x 3, faces |F| x 3).
+/// returns (vertices |V| x 3, faces |F| x 3). ValueError on a malformed file, OSError (e.g.
+/// FileNotFoundError) when it cannot be read.
 #[pyfunction]
 pub fn read_mesh<'py>(
     py: Python<'py>,

@@ -134,7 +134,10 @@ fn parse_header(bytes: &[u8]) -> Result<Header> {
         line_number += 1;
         let line = next_line(&mut offset).ok_or_else(|| parse_error("the header has no 'end_header' line"))?;
         let tokens: Vec<&str> = line.split_whitespace().collect();
-        let bad = |what: &str| parse_error(format!("header line {line_number} '{line}': {what}"));
+        // Shown escaped and cut short: a header line run into binary data is not text.
+        let shown: String = line.chars().take(60).flat_map(char::escape_debug).collect();
+        let more = if line.chars().count() > 60 { "..." } else { "" };
+        let bad = |what: &str| parse_error(format!("header line {line_number} '{shown}{more}': {what}"));
         match tokens.first().copied() {
             Some("format") => {
                 format = Some(match tokens.get(1).copied() {
@@ -378,16 +381,13 @@ pub fn parse_ply(bytes: &[u8]) -> Result<TriangleMesh> {
         } else if element.properties.is_empty() {
             // An element without properties takes no bytes, whatever count it claims.
         } else {
-            if !has_faces {
-                if let Some(Property::List { name, .. }) = element.properties.iter().find(
-                    |p| matches!(p, Property::List { name, .. } if name == "vertex_indices" || name == "vertex_index"),
-                ) {
-                    return Err(parse_error(format!(
-                        "element '{}' has a list '{name}', but only the polygons of a 'face' element \
-                         (or the strips of a 'tristrips' element) are read",
-                        element.name
-                    )));
-                }
+            let is_index_list = |p: &&Property| matches!(p, Property::List { name, .. } if name == "vertex_indices" || name == "vertex_index");
+            if !has_faces && let Some(Property::List { name, .. }) = element.properties.iter().find(is_index_list) {
+                return Err(parse_error(format!(
+                    "element '{}' has a list '{name}', but only the polygons of a 'face' element \
+                     (or the strips of a 'tristrips' element) are read",
+                    element.name
+                )));
             }
             for row in 0..element.count {
                 for property in &element.properties {
