@@ -92,6 +92,14 @@ impl std::ops::Deref for Positions<'_> {
 /// copying when it is C-contiguous float64 (see [`Positions`]); `dims` lists the accepted d.
 /// Returns the values and d.
 pub fn positions_view<'py>(name: &str, obj: &Bound<'py, PyAny>, dims: &[usize]) -> PyResult<(Positions<'py>, usize)> {
+    // numpy would turn booleans into 0/1 and drop imaginary parts: neither is a coordinate.
+    if let Ok(untyped) = obj.cast::<numpy::PyUntypedArray>() {
+        let kind = numpy::PyArrayDescrMethods::kind(&untyped.dtype());
+        if kind == b'b' || kind == b'c' {
+            let what = if kind == b'b' { "boolean" } else { "complex" };
+            return Err(PyValueError::new_err(format!("{name}: expected real coordinates, got a {what} array")));
+        }
+    }
     let array: numpy::PyArrayLike2<'py, f64, numpy::AllowTypeChange> = obj.extract().map_err(|_| {
         PyValueError::new_err(format!("{name}: expected a 2-D array of shape (num_vertices, dim) of numbers"))
     })?;
@@ -153,10 +161,24 @@ pub fn indices<const W: usize>(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<V
         return Err(PyValueError::new_err(format!("{name}: expected integer indices, got dtype kind '{kind}'")));
     }
     // Already int64 (the usual case): no copy before the checked conversion to usize below.
+    // Unsigned arrays go through uint64, so that values of 2^63 and more are not wrapped.
     let kwargs = pyo3::types::PyDict::new(py);
     kwargs.set_item("copy", false)?;
-    let array = array.call_method("astype", ("int64",), Some(&kwargs))?;
-    let array: numpy::PyReadonlyArrayDyn<'_, i64> = array.extract()?;
+    if kind == "u" {
+        let array = array.call_method("astype", ("uint64",), Some(&kwargs))?;
+        rows_of_indices(name, &array.extract::<numpy::PyReadonlyArrayDyn<'_, u64>>()?)
+    } else {
+        let array = array.call_method("astype", ("int64",), Some(&kwargs))?;
+        rows_of_indices(name, &array.extract::<numpy::PyReadonlyArrayDyn<'_, i64>>()?)
+    }
+}
+
+/// The rows of an (M, W) integer array as indices, each checked to be a `usize`.
+fn rows_of_indices<const W: usize, T>(name: &str, array: &numpy::PyReadonlyArrayDyn<'_, T>) -> PyResult<Vec<[usize; W]>>
+where
+    T: numpy::Element + Copy + std::fmt::Display,
+    usize: TryFrom<T>,
+{
     let shape = array.shape().to_vec();
     if shape.len() != 2 || shape[1] != W {
         return Err(PyValueError::new_err(format!("{name}: expected shape (n, {W}), got {shape:?}")));
