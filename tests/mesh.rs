@@ -609,6 +609,18 @@ fn tetrahedra_give_their_closed_outward_boundary_without_interior_vertices() {
         matches!(CollisionMesh::from_tetrahedra(&positions, &[[0, 1, 2, 99]]), Err(Error::IndexOutOfRange { name, .. }) if name == "tetrahedra")
     );
     assert!(matches!(CollisionMesh::from_tetrahedra(&positions, &[[0, 1, 1, 2]]), Err(Error::OutOfRange { .. })));
+    // A repeated tetrahedron (in any vertex order) would take its faces off the boundary.
+    let mut repeated = tetrahedra.clone();
+    let [a, b, c, d] = tetrahedra[3];
+    repeated.push([b, c, a, d]);
+    match mesh::tetrahedra_boundary_faces(&positions, &repeated) {
+        Err(Error::OutOfRange { name, reason }) => {
+            assert_eq!(name, "tetrahedra");
+            assert!(reason.starts_with(&format!("rows 3 {:?} and {} ", tetrahedra[3], tetrahedra.len())), "{reason}");
+        }
+        other => panic!("expected an overlap error, got {other:?}"),
+    }
+    assert!(CollisionMesh::from_tetrahedra(&positions, &repeated).is_err());
 }
 
 // ---------------------------------------------------------------- planes, boundary, generators

@@ -38,9 +38,27 @@ pub fn tetrahedra_boundary_faces(positions: &[f64], tetrahedra: &[[usize; 4]]) -
         k.sort_unstable();
         k
     };
-    let mut uses: HashMap<[usize; 3], u32> = HashMap::with_capacity(oriented.len());
-    for face in &oriented {
-        *uses.entry(key(face)).or_insert(0) += 1;
+    // A face inside the volume belongs to two tetrahedra; more (such as a tetrahedron listed
+    // twice, whose faces would all vanish from the boundary) means overlapping elements.
+    let mut uses: HashMap<[usize; 3], (u32, usize)> = HashMap::with_capacity(oriented.len());
+    for (k, face) in oriented.iter().enumerate() {
+        let (count, first) = uses.entry(key(face)).or_insert((0, k / 4));
+        *count += 1;
+        let rotations = |f: &[usize; 3]| [*f, [f[1], f[2], f[0]], [f[2], f[0], f[1]]];
+        let same_side = || oriented[4 * *first..4 * *first + 4].iter().any(|f| rotations(f).contains(face));
+        if *count > 2 || (*count == 2 && same_side()) {
+            let (row, other) = (k / 4, *first);
+            return Err(Error::OutOfRange {
+                name: "tetrahedra".into(),
+                reason: format!(
+                    "rows {other} {:?} and {row} {:?} overlap: they share the face {:?} on the same side \
+                     (a repeated or overlapping tetrahedron)",
+                    tetrahedra[other],
+                    tetrahedra[row],
+                    key(face)
+                ),
+            });
+        }
     }
-    Ok(oriented.into_iter().filter(|f| uses[&key(f)] == 1).collect())
+    Ok(oriented.into_iter().filter(|f| uses[&key(f)].0 == 1).collect())
 }
