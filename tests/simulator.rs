@@ -251,6 +251,13 @@ fn bad_input_is_refused_before_any_step() {
     assert!(sim.fix_vertices(&[1000]).is_err());
     assert!(sim.positions().iter().all(|p| p.is_finite()));
     assert_eq!(sim.rollout(1).unwrap().positions.len(), 2);
+    // Finite velocities whose inertia energy overflows: an error, no step taken (Newton used to
+    // stop at once on the infinite energy and report a step).
+    let x = sim.positions().to_vec();
+    sim.set_state(&x, &vec![1e160; x.len()]).unwrap();
+    let steps = sim.num_steps();
+    named(sim.step().map(|_| new(SolverOptions::default(), 1000.0).unwrap()), "inertia energy overflows");
+    assert_eq!((sim.num_steps(), sim.positions()), (steps, &x[..]));
 }
 
 #[test]

@@ -76,10 +76,25 @@ impl Model {
         let o = &self.options;
         let h = o.dt;
         let mut x_hat = x_t.to_vec();
+        let (mut largest_drift, mut largest_push, mut inertia) = (0.0_f64, 0.0_f64, 0.0);
         for (k, hat) in x_hat.iter_mut().enumerate() {
             if self.free[k] {
-                *hat += h * v_t[k] + h * h * (o.gravity[k % 3] + forces[k] / self.masses[k / 3]);
+                let (drift, push) = (h * v_t[k], h * h * (o.gravity[k % 3] + forces[k] / self.masses[k / 3]));
+                *hat += drift + push;
+                (largest_drift, largest_push) = (largest_drift.max(drift.abs()), largest_push.max(push.abs()));
+                inertia += self.masses[k / 3] * (drift + push) * (drift + push);
             }
+        }
+        // Finite inputs can still overflow the energy (say velocities of 1e160); Newton would
+        // then stop at once, as if converged, on an infinite energy.
+        if !(inertia / (h * h)).is_finite() {
+            return Err(Error::OutOfRange {
+                name: "velocities, external_forces or dt".into(),
+                reason: format!(
+                    "the step's inertia energy overflows (largest |dt v| = {largest_drift:e}, largest \
+                     |dt^2 (g + f / m)| = {largest_push:e}, dt = {h:e})"
+                ),
+            });
         }
         Ok(IncrementalPotential {
             mesh: &self.mesh,
