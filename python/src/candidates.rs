@@ -235,7 +235,9 @@ impl Candidates {
     }
 
     /// The earliest time of impact over these candidates (built on swept boxes inflated by at
-    /// least `min_distance / 2`), 1.0 if there is none: a collision-free step size.
+    /// least `min_distance / 2`), 1.0 if there is none: a collision-free step size. The start
+    /// state is assumed intersection free, as in IPC Toolkit (the free function
+    /// `compute_collision_free_stepsize` checks it).
     #[pyo3(signature = (mesh, vertices_t0, vertices_t1, min_distance = 0.0, narrow_phase_ccd = None))]
     fn compute_collision_free_stepsize(
         &self,
@@ -258,7 +260,8 @@ impl Candidates {
         )
     }
 
-    /// Whether no candidate may come within `min_distance` during the step.
+    /// Whether no candidate may come within `min_distance` during the step (the start state
+    /// assumed intersection free, as in `compute_collision_free_stepsize` of this class).
     #[pyo3(signature = (mesh, vertices_t0, vertices_t1, min_distance = 0.0, narrow_phase_ccd = None))]
     fn is_step_collision_free(
         &self,

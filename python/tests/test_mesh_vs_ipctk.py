@@ -43,6 +43,41 @@ def test_read_mesh_equals_meshio():
     assert np.array_equal(ours_v, V) and np.array_equal(ours_f, F)
 
 
+def test_read_mesh_errors_name_the_problem(tmp_path):
+    with pytest.raises(FileNotFoundError, match="missing.ply"):
+        diffipc.read_mesh(tmp_path / "missing.ply")
+    (tmp_path / "folder.ply").mkdir()
+    with pytest.raises(OSError):
+        diffipc.read_mesh(tmp_path / "folder.ply")  # a directory, not a file
+    bad = tmp_path / "extra.ply"
+    bad.write_text("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                   "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                   "0 0 0\n1 0 0\n0 1 0\n3 0 1 2 2\n")
+    with pytest.raises(ValueError, match="face 0: its line has more values"):
+        diffipc.read_mesh(bad)
+    # Files a Windows tool wrote with a byte order mark, or an old Mac tool with \r line ends.
+    cube_v, cube_f = diffipc.read_mesh(DATA / "cube.ply")
+    obj = "".join(f"v {float(x)!r} {float(y)!r} {float(z)!r}\n" for x, y, z in cube_v)
+    obj += "".join(f"f {a + 1} {b + 1} {c + 1}\n" for a, b, c in cube_f)
+    for name, text in [("bom.obj", "\ufeff" + obj), ("cr.obj", obj.replace("\n", "\r"))]:
+        (tmp_path / name).write_bytes(text.encode())
+        v, f = diffipc.read_mesh(tmp_path / name)
+        assert np.array_equal(v, cube_v) and np.array_equal(f, cube_f), name
+
+
+def test_boolean_complex_and_wrapped_inputs_are_refused():
+    V, F = load("cube.ply")
+    E = diffipc.edges(F)
+    for bad, what in [(V > 0, "boolean"), (V + 0j, "complex")]:
+        with pytest.raises(ValueError, match=f"rest_positions: expected real coordinates, got a {what} array"):
+            diffipc.CollisionMesh(bad, E, F)
+    # uint64 indices of 2^63 and more are out of range, not wrapped to negative numbers.
+    huge = F.astype(np.uint64)
+    huge[0, 0] = 2**64 - 1
+    with pytest.raises(ValueError, match="18446744073709551615"):
+        diffipc.CollisionMesh(V, E, huge)
+
+
 def test_full_mesh_map_matches_ipctk():
     V, F = load("two-cubes-close.ply")
     E = ipctk.edges(F)
