@@ -162,9 +162,7 @@ impl TetrahedralMesh {
     /// Reads a Gmsh `.msh` file (ASCII 2.2 or 4.1; the tetrahedra of every volume entity).
     #[staticmethod]
     fn from_msh(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
-        if !path.is_file() {
-            return Err(PyOSError::new_err(format!("path: no such file {}", path.display())));
-        }
+        // A file that cannot be opened is the core's `FileAccess` error: OSError with its errno.
         Ok(Self::from_core(py.detach(|| read_msh(&path)).py()?))
     }
 

@@ -300,14 +300,13 @@ pub fn parse_ply(bytes: &[u8]) -> Result<TriangleMesh> {
     // once the vertices are known.
     let mut unchecked: Vec<(String, usize)> = Vec::new();
     let mut polygon = Vec::new();
-    let has_faces = header.elements.iter().any(|e| e.name == "face" || e.name == "tristrips");
+    // The elements whose index lists become triangles.
+    let holds_faces = |element: &Element| element.name == "face" || element.name == "tristrips";
+    let has_faces = header.elements.iter().any(holds_faces);
     for element in &header.elements {
         // Bound allocations by the data actually present, not by a count a broken header claims.
         let reserve = element.count.min(body.remaining());
-        let indices = match element.name.as_str() {
-            "face" | "tristrips" => Some(index_list(element)?),
-            _ => None,
-        };
+        let indices = if holds_faces(element) { Some(index_list(element)?) } else { None };
         if element.name == "vertex" {
             seen_vertices = true;
             let position_of = |axis: &str| {

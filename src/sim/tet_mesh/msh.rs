@@ -10,7 +10,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use crate::error::{Error, Result};
-use crate::mesh::io::{at_path, parse_error};
+use crate::mesh::io::{at_path, file_error, parse_error, read_bytes};
 
 use super::TetMesh;
 
@@ -38,11 +38,9 @@ pub struct MshTetrahedra {
 /// Reads a Gmsh `.msh` file (ASCII 2.2 or 4.1) into a validated [`TetMesh`].
 pub fn read_msh(path: impl AsRef<Path>) -> Result<TetMesh> {
     let path = path.as_ref();
-    let bytes = crate::mesh::io::read_bytes(path)?;
-    let text = String::from_utf8(bytes).map_err(|e| Error::MeshFile {
-        path: path.display().to_string(),
-        reason: format!("the file is not text (binary .msh files are not supported): {e}"),
-    })?;
+    let bytes = read_bytes(path)?;
+    let text = String::from_utf8(bytes)
+        .map_err(|e| file_error(path, format!("the file is not text (binary .msh files are not supported): {e}")))?;
     at_path(path, parse_msh(&text))
 }
 
