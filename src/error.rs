@@ -106,6 +106,38 @@ pub fn all_finite(values: &[f64]) -> bool {
     sums.iter().sum::<f64>() + tail == 0.0
 }
 
+/// The largest `dhat` and `dmin` accepted. The barrier computes fourth powers of distances up
+/// to `dhat + dmin` (the squared distance's activation, squared again), which overflow `f64`
+/// beyond `2^256` (about 1.2e77); a scene that large needs smaller units.
+pub const MAX_BARRIER_DISTANCE: f64 = 1e75;
+
+/// Fails with [`Error::OutOfRange`] unless `dhat` is positive and at most
+/// [`MAX_BARRIER_DISTANCE`].
+pub fn check_dhat(dhat: f64) -> Result<()> {
+    check_positive("dhat", dhat)?;
+    check_barrier_distance("dhat", dhat)
+}
+
+/// Fails with [`Error::OutOfRange`] unless `dmin` is at least 0 and at most
+/// [`MAX_BARRIER_DISTANCE`].
+pub fn check_dmin(dmin: f64) -> Result<()> {
+    check_nonnegative("dmin", dmin)?;
+    check_barrier_distance("dmin", dmin)
+}
+
+fn check_barrier_distance(name: &str, value: f64) -> Result<()> {
+    if value <= MAX_BARRIER_DISTANCE {
+        Ok(())
+    } else {
+        Err(Error::OutOfRange {
+            name: name.to_owned(),
+            reason: format!(
+                "must be at most {MAX_BARRIER_DISTANCE:e} (the barrier's fourth powers of distances would overflow), got {value:e}"
+            ),
+        })
+    }
+}
+
 /// Fails with [`Error::OutOfRange`] unless `value` is finite and strictly positive.
 pub fn check_positive(name: &str, value: f64) -> Result<()> {
     if value > 0.0 && value.is_finite() {

@@ -247,10 +247,12 @@ fn bad_input_is_an_error_naming_the_argument() {
     assert_eq!(name(Collisions::build(&case.mesh, &nan, 0.1, 0.0, method).unwrap_err()), "vertices");
     nan[7] = f64::INFINITY;
     assert_eq!(name(Collisions::build(&case.mesh, &nan, 0.1, 0.0, method).unwrap_err()), "vertices");
-    for dhat in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+    // Beyond 1e75 the barrier's fourth powers of distances would overflow.
+    for dhat in [0.0, -1.0, f64::NAN, f64::INFINITY, 1e76, 1e150] {
         assert_eq!(name(Collisions::build(&case.mesh, &case.vertices, dhat, 0.0, method).unwrap_err()), "dhat");
+        assert_eq!(name(diffipc::potentials::BarrierPotential::new(dhat).unwrap_err()), "dhat");
     }
-    for dmin in [-1e-3, f64::NAN, f64::INFINITY] {
+    for dmin in [-1e-3, f64::NAN, f64::INFINITY, 1e76] {
         assert_eq!(name(Collisions::build(&case.mesh, &case.vertices, 0.1, dmin, method).unwrap_err()), "dmin");
     }
     let c = Collisions::build(&case.mesh, &case.vertices, 0.1, 0.0, method).unwrap();

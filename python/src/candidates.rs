@@ -79,6 +79,11 @@ pub fn method_of(
     broad_phase: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<bp::BroadPhaseMethod> {
     if let Some(m) = broad_phase_method {
+        if broad_phase.is_some_and(|obj| !obj.is_none()) {
+            return Err(pyo3::exceptions::PyValueError::new_err(
+                "broad_phase, broad_phase_method: give one of them, not both",
+            ));
+        }
         return Ok(m.into());
     }
     match broad_phase {

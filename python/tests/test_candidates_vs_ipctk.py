@@ -97,3 +97,28 @@ def test_bad_input_raises():
         c.build(mesh, bad)
     with pytest.raises(ValueError, match="inflation_radius"):
         c.build(mesh, V, inflation_radius=-1.0)
+
+
+def test_both_broad_phase_arguments_are_refused():
+    V, E, F = load("cube.ply")
+    mesh = diffipc.CollisionMesh(V, E, F)
+    with pytest.raises(ValueError, match="broad_phase, broad_phase_method"):
+        diffipc.Candidates().build(
+            mesh, V, broad_phase=diffipc.BVH(), broad_phase_method=diffipc.BroadPhaseMethod.HASH_GRID
+        )
+    with pytest.raises(ValueError, match="broad_phase, broad_phase_method"):
+        diffipc.Collisions().build(
+            mesh, V, 0.1, broad_phase=diffipc.BVH(), broad_phase_method=diffipc.BroadPhaseMethod.BVH
+        )
+    # broad_phase=None next to a method is no conflict.
+    diffipc.Candidates().build(mesh, V, broad_phase=None, broad_phase_method=diffipc.BroadPhaseMethod.BVH)
+
+
+def test_a_dhat_whose_barrier_would_overflow_is_refused():
+    V, E, F = load("cube.ply")
+    mesh = diffipc.CollisionMesh(V, E, F)
+    for make in (lambda: diffipc.BarrierPotential(1e150), lambda: diffipc.Collisions().build(mesh, V, 1e150)):
+        with pytest.raises(ValueError, match="dhat.*at most 1e75"):
+            make()
+    with pytest.raises(ValueError, match="dmin.*at most 1e75"):
+        diffipc.Collisions().build(mesh, V, 0.1, dmin=1e80)

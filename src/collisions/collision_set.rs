@@ -18,7 +18,7 @@ use crate::distance::{
     edge_edge_distance, edge_edge_distance_type, edge_edge_mollifier_threshold, point_edge_distance,
     point_edge_distance_type, point_point_distance, point_triangle_distance, point_triangle_distance_type,
 };
-use crate::error::{Error, Result, check_positive};
+use crate::error::{Error, Result, check_dhat, check_dmin};
 use crate::mesh::{CollisionMesh, point};
 
 /// How a collision set weighs its collisions.
@@ -589,10 +589,8 @@ fn check_build_arguments(
     options: CollisionSetOptions,
 ) -> Result<()> {
     mesh.check_vertices("vertices", vertices)?;
-    check_positive("dhat", dhat)?;
-    if !(dmin >= 0.0 && dmin.is_finite()) {
-        return Err(Error::OutOfRange { name: "dmin".into(), reason: format!("must be finite and >= 0, got {dmin}") });
-    }
+    check_dhat(dhat)?;
+    check_dmin(dmin)?;
     let _ = options;
     Ok(())
 }
@@ -655,11 +653,11 @@ impl Collisions {
         if self.dim == 2 && !(self.ee.is_empty() && self.fv.is_empty()) {
             return out_of_range("ee, fv", "a 2D set has no edge-edge or face-vertex collisions".into());
         }
-        for (name, value) in [("dhat", self.dhat), ("dmin", self.dmin)] {
-            if !(value.is_finite() && value >= 0.0) {
-                return out_of_range(name, format!("must be finite and >= 0, got {value}"));
-            }
+        // An empty set built with no dhat keeps 0.
+        if self.dhat != 0.0 {
+            check_dhat(self.dhat)?;
         }
+        check_dmin(self.dmin)?;
         let [nv, ne, nf, np] = self.mesh_sizes;
         let in_range = |name: &str, row: usize, ids: &[usize], len: usize| match ids.iter().find(|&&i| i >= len) {
             Some(&value) => Err(Error::IndexOutOfRange { name: name.to_owned(), index: row, value, len }),

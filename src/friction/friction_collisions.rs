@@ -17,7 +17,7 @@ use crate::collisions::{
     VertexVertexCollision,
 };
 use crate::distance::edge_edge_cross_squarednorm;
-use crate::error::{Error, Result, check_nonnegative};
+use crate::error::{Error, Result, check_dhat, check_nonnegative};
 use crate::mesh::{CollisionMesh, point};
 use crate::potentials::BarrierPotential;
 
@@ -185,7 +185,7 @@ impl FrictionCollisions {
     ) -> Result<Self> {
         collisions.check_mesh(mesh)?;
         mesh.check_vertices("vertices", vertices)?;
-        crate::error::check_positive("dhat", barrier.dhat)?;
+        check_dhat(barrier.dhat)?;
         check_nonnegative("barrier_stiffness", barrier.stiffness)?;
         match coefficients {
             FrictionCoefficients::Uniform { mu_s, mu_k } => {

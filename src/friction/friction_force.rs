@@ -38,7 +38,7 @@ use crate::distance::{
     PointEdgeDistanceType, PointTriangleDistanceType, point_edge_distance, point_edge_distance_gradient,
     point_triangle_distance, point_triangle_distance_gradient,
 };
-use crate::error::{Result, check_nonnegative, check_positive};
+use crate::error::{Result, check_dhat, check_dmin, check_nonnegative, check_positive};
 use crate::linalg::PSDProjectionMethod;
 use crate::mesh::CollisionMesh;
 use crate::potentials::BarrierPotential;
@@ -553,9 +553,9 @@ impl FrictionPotential {
         mesh.check_vertices("rest_positions", rest_positions)?;
         mesh.check_vertices("lagged_displacements", lagged_displacements)?;
         mesh.check_vertices("velocities", velocities)?;
-        check_positive("dhat", normal_potential.dhat)?;
+        check_dhat(normal_potential.dhat)?;
         check_nonnegative("barrier_stiffness", normal_potential.stiffness)?;
-        check_nonnegative("dmin", dmin)?;
+        check_dmin(dmin)?;
         Ok(rest_positions.iter().zip(lagged_displacements).map(|(x, u)| x + u).collect())
     }
 

@@ -6,7 +6,7 @@ use nalgebra::{SMatrix, SVector};
 use super::local_potential::{LocalPotential, collision_set_gradient, collision_set_hessian, collision_set_value};
 use crate::barrier::{Barrier, BarrierKind};
 use crate::collisions::{CollisionStencil, Collisions};
-use crate::error::{Error, Result, check_positive};
+use crate::error::{Error, Result, check_dhat};
 use crate::linalg::PSDProjectionMethod;
 use crate::mesh::CollisionMesh;
 use crate::scalar::{Derivatives, Energy, Handwritten, Scalar, autodiff_gradient, autodiff_hessian};
@@ -49,7 +49,7 @@ pub struct BarrierCollisionEnergy<'a, C> {
 impl BarrierPotential {
     /// The clamped log barrier potential with activation distance `dhat` and stiffness 1.
     pub fn new(dhat: f64) -> Result<Self> {
-        check_positive("dhat", dhat)?;
+        check_dhat(dhat)?;
         Ok(Self { dhat, stiffness: 1.0, barrier: BarrierKind::default(), derivatives: Derivatives::default() })
     }
 
@@ -106,7 +106,7 @@ impl BarrierPotential {
     }
 
     fn local(&self, collisions: &Collisions, mesh: &CollisionMesh, vertices: &[f64]) -> Result<LocalBarrier> {
-        check_positive("dhat", self.dhat)?;
+        check_dhat(self.dhat)?;
         if !(self.stiffness >= 0.0 && self.stiffness.is_finite()) {
             return Err(Error::OutOfRange {
                 name: "stiffness".into(),

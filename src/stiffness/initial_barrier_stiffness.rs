@@ -1,5 +1,5 @@
 use crate::barrier::Barrier;
-use crate::error::{Error, Result, check_finite, check_positive};
+use crate::error::{Error, Result, check_dhat, check_dmin, check_finite, check_positive};
 
 /// The initial barrier stiffness and its upper bound, `(kappa, max_kappa)`.
 ///
@@ -28,12 +28,10 @@ pub fn initial_barrier_stiffness<B: Barrier + ?Sized>(
     dmin: f64,
 ) -> Result<(f64, f64)> {
     check_positive("bbox_diagonal", bbox_diagonal)?;
-    check_positive("dhat", dhat)?;
+    check_dhat(dhat)?;
     check_positive("average_mass", average_mass)?;
     check_positive("min_barrier_stiffness_scale", min_barrier_stiffness_scale)?;
-    if !(dmin >= 0.0 && dmin.is_finite()) {
-        return Err(Error::OutOfRange { name: "dmin".into(), reason: format!("must be finite and >= 0, got {dmin}") });
-    }
+    check_dmin(dmin)?;
     if grad_energy.len() != grad_barrier.len() {
         return Err(Error::Shape {
             name: "grad_barrier".into(),

@@ -1,7 +1,7 @@
 //! The settings of the implicit-Euler IPC solver.
 
 use crate::broad_phase::BroadPhaseMethod;
-use crate::error::{Error, Result, check_finite, check_nonnegative, check_positive};
+use crate::error::{Error, Result, check_dhat, check_dmin, check_finite, check_nonnegative, check_positive};
 use crate::scalar::Derivatives;
 
 /// How the barrier stiffness $\kappa$ is chosen.
@@ -93,8 +93,8 @@ impl SolverOptions {
     pub fn check(&self) -> Result<()> {
         check_positive("dt", self.dt)?;
         check_finite("gravity", &self.gravity)?;
-        check_positive("dhat", self.dhat)?;
-        check_nonnegative("dmin", self.dmin)?;
+        check_dhat(self.dhat)?;
+        check_dmin(self.dmin)?;
         match self.barrier_stiffness {
             BarrierStiffness::Adaptive { min_scale } => check_positive("barrier_stiffness min_scale", min_scale)?,
             BarrierStiffness::Fixed(kappa) => check_positive("barrier_stiffness", kappa)?,
