@@ -316,9 +316,17 @@ impl Collisions {
         Ok(())
     }
 
-    /// The set a `__getstate__` dict describes, exactly (checked: ids in range, finite data).
+    /// The set a `__getstate__` dict describes, exactly (checked: version 1, ids in range,
+    /// finite data, mollifier thresholds >= 0, and weights too unless built with the improved
+    /// max approximator, whose corrections subtract).
     #[staticmethod]
     fn _from_state(state: &Bound<'_, PyDict>) -> PyResult<Self> {
+        let version: i64 = state::get_value(state, "version")?;
+        if version != 1 {
+            return Err(PyValueError::new_err(format!(
+                "state[\"version\"]: {version} is not a version this diffipc reads (1)"
+            )));
+        }
         let dim: usize = state::get_value(state, "dim")?;
         let mesh_sizes: [usize; 4] = state::get_value(state, "mesh_sizes")?;
         let (a, i): (bool, bool) = state::get_value(state, "built_options")?;

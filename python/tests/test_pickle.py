@@ -187,6 +187,12 @@ def test_bad_states_raise(scene):
         diffipc.Collisions._from_state(dict(state, ee_ids=state["ee_ids"][:, :3]))
     with pytest.raises(ValueError, match="dim"):
         diffipc.Collisions._from_state({k: v for k, v in state.items() if k != "dim"})
+    with pytest.raises(ValueError, match="fv weight.*>= 0"):
+        diffipc.Collisions._from_state(dict(state, fv_f=-state["fv_f"]))
+    with pytest.raises(ValueError, match="ee eps_x.*>= 0"):
+        diffipc.Collisions._from_state(dict(state, ee_f=state["ee_f"] * [-1.0, 1.0]))
+    with pytest.raises(ValueError, match="version"):
+        diffipc.Collisions._from_state(dict(state, version=999))
     friction = diffipc.FrictionCollisions()
     friction.build(mesh, V, collisions, DHAT, 100.0, 0.5)
     fstate = friction.__getstate__()

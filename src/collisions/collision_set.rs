@@ -663,8 +663,17 @@ impl Collisions {
             Some(&value) => Err(Error::IndexOutOfRange { name: name.to_owned(), index: row, value, len }),
             None => Ok(()),
         };
+        // Weights (areas, counts of merged duplicates) are >= 0 but for the improved max
+        // approximator's corrections; mollifier thresholds always are.
+        let signed_weights = self.options.use_improved_max_approximator;
         let finite = |name: &str, index: usize, value: f64| {
-            if value.is_finite() { Ok(()) } else { Err(Error::NotFinite { name: name.to_owned(), index, value }) }
+            if !value.is_finite() {
+                Err(Error::NotFinite { name: name.to_owned(), index, value })
+            } else if value < 0.0 && !(signed_weights && name.ends_with("weight")) {
+                out_of_range(name, format!("row {index}: must be >= 0, got {value}"))
+            } else {
+                Ok(())
+            }
         };
         for (i, c) in self.vv.iter().enumerate() {
             in_range("vv vertex_ids", i, &c.vertex_ids, nv)?;
